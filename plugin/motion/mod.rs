@@ -1,0 +1,2 @@
+//! Curves, rig controls, primitive evaluation and inverse kinematics. Pure
+//! Rust, no bevy types.

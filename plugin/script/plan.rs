@@ -1,0 +1,105 @@
+//! The resolved choreography: what the script layer hands to the choreography
+//! compiler. Every movement is flattened (routines expanded, repeats unrolled)
+//! and placed in beats relative to the start of its segment. Serde, so tools
+//! and tests can write and read it as RON.
+
+use serde::{Deserialize, Serialize};
+
+/// Where in which file something was written (1-based line and column).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SourceLocation {
+    pub file: String,
+    pub line: u32,
+    pub column: u32,
+    /// Length of the token or construct in characters.
+    pub length: u32,
+}
+
+/// A resolved master script: one entry per character.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TroupePlan {
+    pub characters: Vec<CharacterPlan>,
+}
+
+/// One character of a master script.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CharacterPlan {
+    /// The number after `CHARACTER`.
+    pub id: u32,
+    /// Body part → scene (control) name, e.g. `LEFTLEG` → `LeftLegCtrl`, in script order.
+    pub controls: Vec<(String, String)>,
+    /// `DYNAMICS: on|off`.
+    pub dynamics: bool,
+    /// The character's sequence script, resolved.
+    pub dance: DancePlan,
+}
+
+/// A resolved sequence script (`.dance`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DancePlan {
+    /// The file it came from.
+    pub file: String,
+    pub segments: Vec<Segment>,
+}
+
+/// A run of movements that starts either where the previous segment ended
+/// (`start_frame: None`) or at an animation frame (`START f`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Segment {
+    /// `START f`: the frame (1 = time 0) at which this segment begins.
+    pub start_frame: Option<u32>,
+    /// Movements in time order of their slots; beats are relative to the segment start.
+    pub moves: Vec<PlannedMove>,
+    /// Length of the segment in beats (the end of its last slot).
+    pub length: f64,
+}
+
+/// One primitive movement, placed in time.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlannedMove {
+    /// Canonical (upper-case) primitive name, e.g. `HOP`.
+    pub name: String,
+    /// The body part it is asked of, if any.
+    pub part: Option<PartRef>,
+    /// The slot the timing table gives, in beats from the segment start.
+    pub slot_start: f64,
+    pub slot_end: f64,
+    /// The motion itself after rests (`^` = 1/8 beat each): `slot_start + rests before`,
+    /// `slot_end - rests after`.
+    pub start: f64,
+    pub end: f64,
+    /// `TURN: Left|Right N`.
+    pub turn: Option<TurnSpec>,
+    /// Index (within the segment) of the main movement this one belongs to:
+    /// its own index for a main movement, the main's for a bracketed sub-movement.
+    pub main: usize,
+    /// Where it was written, innermost last: the script line, then each routine line
+    /// it was expanded through.
+    pub origin: Vec<SourceLocation>,
+}
+
+/// Which body part a move is asked of.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PartRef {
+    LeftLeg,
+    RightLeg,
+    /// The leg in front at the moment the move starts (used by routines).
+    FrontLeg,
+    /// The leg behind at the moment the move starts (used by routines).
+    BackLeg,
+    /// Any other named control (arms, head, ears…), as written.
+    Control(String),
+}
+
+/// A turn: direction and number of 90° quarter turns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TurnSpec {
+    pub direction: TurnDirection,
+    pub quarters: u32,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum TurnDirection {
+    Left,
+    Right,
+}
