@@ -5,6 +5,7 @@
 pub mod analysis;
 pub mod audio;
 pub mod choreo;
+pub mod clock;
 pub mod motion;
 pub mod script;
 pub mod synth;

@@ -1,0 +1,164 @@
+//! Smooth song time from a stale, steppy audio position.
+//!
+//! kira publishes a sound's position once per audio callback, so the game
+//! thread sees a value that is up to one callback old and that moves in
+//! callback-sized jumps. Animation needs a clock that moves every frame and
+//! never runs backwards. The estimator keeps an anchor — the raw position and
+//! the moment it was first seen — extrapolates from it with real time ×
+//! playback rate, and eases the shown time towards that target, snapping when
+//! the error is too large to hide (a seek, a stall, a resume).
+
+/// How long a requested seek may take to reach the audio thread, seconds.
+const SEEK_GRACE: f64 = 0.25;
+
+/// Pure song-time estimator; feed it one observation per frame.
+#[derive(Clone, Debug)]
+pub struct ClockEstimator {
+    /// Raw position and the real time at which it was first observed.
+    anchor: Option<(f64, f64)>,
+    last_raw: f64,
+    /// Real time of the previous update.
+    last_now: f64,
+    estimate: f64,
+    /// After a requested seek: ignore raw positions far from the new one until
+    /// this real time, since the audio thread has not seen the seek yet.
+    seek_pending_until: Option<f64>,
+    /// Errors above this many seconds snap instead of easing.
+    pub snap_threshold: f64,
+    /// Fraction of the remaining error removed each frame.
+    pub smoothing: f64,
+}
+
+impl Default for ClockEstimator {
+    fn default() -> Self {
+        Self { anchor: None, last_raw: 0.0, last_now: 0.0, estimate: 0.0, seek_pending_until: None, snap_threshold: 0.05, smoothing: 0.2 }
+    }
+}
+
+impl ClockEstimator {
+    /// The current estimate of the song position in seconds.
+    pub fn estimate(&self) -> f64 {
+        self.estimate
+    }
+
+    /// Takes this frame's raw position (seconds) at real time `now` (seconds, any
+    /// origin, non-decreasing) and returns the new estimate. `playing` is false
+    /// while the sound is paused or stopped: the clock then holds the raw position.
+    pub fn update(&mut self, raw: f64, now: f64, rate: f64, playing: bool) -> f64 {
+        let raw = if raw.is_finite() { raw } else { self.last_raw };
+        if !playing {
+            self.hold(raw, now);
+            self.last_raw = raw;
+            return self.estimate;
+        }
+        if let Some(deadline) = self.seek_pending_until {
+            let expected = self.anchor.map_or(raw, |(pos, at)| pos + (now - at) * rate);
+            if now < deadline && (raw - expected).abs() > self.snap_threshold {
+                self.last_raw = raw;
+                return self.advance(expected, now, rate);
+            }
+            self.seek_pending_until = None;
+        }
+        let Some((anchor_pos, anchor_at)) = self.anchor.filter(|_| raw == self.last_raw) else {
+            // A new callback's position (or the first observation): re-anchor.
+            self.anchor = Some((raw, now));
+            self.last_raw = raw;
+            return self.advance(raw, now, rate);
+        };
+        self.advance(anchor_pos + (now - anchor_at) * rate, now, rate)
+    }
+
+    /// Jumps straight to `position` (after a seek the game asked for): the
+    /// stale raw value still reported until the next callback is ignored.
+    pub fn snap(&mut self, position: f64, now: f64) {
+        self.hold(position, now);
+        self.seek_pending_until = Some(now + SEEK_GRACE);
+    }
+
+    fn hold(&mut self, position: f64, now: f64) {
+        self.anchor = Some((position, now));
+        self.estimate = position;
+        self.last_now = now;
+    }
+
+    fn advance(&mut self, target: f64, now: f64, rate: f64) -> f64 {
+        let predicted = self.estimate + (now - self.last_now).max(0.0) * rate;
+        let error = target - predicted;
+        self.estimate = if error.abs() > self.snap_threshold {
+            target
+        } else {
+            // Never backwards while playing: a small overshoot waits for the music.
+            (predicted + self.smoothing * error).max(self.estimate)
+        };
+        self.last_now = now;
+        self.estimate
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A device whose callback publishes the position every `period` seconds,
+    /// observed by a game running at `frame` seconds per frame.
+    fn run(period: f64, frame: f64, seconds: f64) -> (ClockEstimator, Vec<(f64, f64)>) {
+        let mut clock = ClockEstimator::default();
+        let mut trace = Vec::new();
+        let mut now = 0.0;
+        while now < seconds {
+            let raw = (now / period).floor() * period;
+            trace.push((now, clock.update(raw, now, 1.0, true)));
+            now += frame;
+        }
+        (clock, trace)
+    }
+
+    #[test]
+    fn monotonic_and_close_to_true_time_with_steppy_input() {
+        let (_, trace) = run(0.0107, 1.0 / 60.0, 20.0);
+        assert!(trace.windows(2).all(|w| w[1].1 >= w[0].1));
+        // After settling, within one callback period of the true time (the raw value's staleness).
+        for &(now, estimate) in trace.iter().skip(60) {
+            assert!((now - estimate).abs() <= 0.0107 + 1e-9, "{now} {estimate}");
+        }
+    }
+
+    #[test]
+    fn exact_input_is_followed_exactly() {
+        let mut clock = ClockEstimator::default();
+        for k in 0..600 {
+            let t = f64::from(k) / 60.0;
+            assert!((clock.update(t, t, 1.0, true) - t).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn seek_snaps_pause_holds_resume_continues() {
+        let mut clock = ClockEstimator::default();
+        for k in 0..60 {
+            let t = f64::from(k) / 60.0;
+            clock.update(t, t, 1.0, true);
+        }
+        // The game seeks to 30 s: the clock jumps, and the stale raw value is ignored.
+        clock.snap(30.0, 1.0);
+        assert_eq!(clock.update(0.98, 1.0 + 1.0 / 60.0, 1.0, true), 30.0 + 1.0 / 60.0);
+        // The audio catches up; a backwards raw jump far away also snaps.
+        assert!((clock.update(30.03, 1.05, 1.0, true) - 30.03).abs() < 0.02);
+        assert_eq!(clock.update(5.0, 1.1, 1.0, true), 5.0);
+        // Pause: holds whatever the real time does.
+        assert_eq!(clock.update(5.2, 2.0, 1.0, false), 5.2);
+        assert_eq!(clock.update(5.2, 9.0, 1.0, false), 5.2);
+        // Resume: extrapolates from the held position and the last paused frame,
+        // not from the moment the pause began.
+        let resumed = clock.update(5.2, 9.0 + 1.0 / 60.0, 1.0, true);
+        assert!((resumed - (5.2 + 1.0 / 60.0)).abs() < 1e-9);
+        assert!((clock.update(5.2, 9.1, 1.0, true) - 5.3).abs() < 1e-9);
+    }
+
+    #[test]
+    fn playback_rate_scales_extrapolation() {
+        let mut clock = ClockEstimator::default();
+        clock.update(10.0, 0.0, 2.0, true);
+        assert!((clock.update(10.0, 0.01, 2.0, true) - 10.02).abs() < 1e-9);
+    }
+}
