@@ -30,8 +30,18 @@ pub struct CharacterPlan {
     pub controls: Vec<(String, String)>,
     /// `DYNAMICS: on|off`.
     pub dynamics: bool,
+    /// `STYLE: name` (extension): the style whose primitives and routines the dance uses.
+    #[serde(default = "default_style")]
+    pub style: String,
+    /// `OFFSET: beats` (extension): the whole dance starts this many beats later (a canon).
+    #[serde(default)]
+    pub offset_beats: f64,
     /// The character's sequence script, resolved.
     pub dance: DancePlan,
+}
+
+fn default_style() -> String {
+    "celtic".to_string()
 }
 
 /// A resolved sequence script (`.dance`).
