@@ -1,11 +1,30 @@
 //! # bevy_music_dance
 //!
-//! A Bevy plugin that turns music into new dance animation.
+//! A Bevy plugin that turns music into new dance animation: it analyses a song
+//! (tempo, beats, strong and weak beats, loudness), reads choreography scripts,
+//! and drives dancers so every move lands on a beat.
+//!
+//! The pure pipeline (no bevy types) is in [`audio`], [`analysis`], [`script`],
+//! [`choreo`], [`motion`] and [`synth`]; the ECS side is [`MusicDancePlugin`]
+//! and the [`song`] module.
 
 pub mod analysis;
 pub mod audio;
 pub mod choreo;
 pub mod clock;
 pub mod motion;
+mod plugin;
 pub mod script;
+pub mod song;
 pub mod synth;
+
+pub use plugin::{MusicDancePlugin, MusicDanceSettings, MusicDanceSystems};
+
+/// Everything a game needs to get started.
+pub mod prelude {
+    pub use crate::analysis::BeatMap;
+    pub use crate::song::{
+        AudioOutputMode, BeatSource, Song, SongClock, SongFinished, SongPlayback, SongPlayer, SongState,
+    };
+    pub use crate::{MusicDancePlugin, MusicDanceSettings, MusicDanceSystems};
+}

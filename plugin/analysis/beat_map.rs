@@ -7,6 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::ListedBeat;
 use super::settings::AnalysisSettings;
 
 /// Everything the analysis found in one song. Saved as `.beats.ron`.
@@ -141,6 +142,35 @@ impl BeatMap {
         }
     }
 
+    /// A grid from a list of known beats (a `.beats` ground-truth file, a MIDI
+    /// tempo map): beats without a bar position are counted in 4/4 from the first.
+    pub fn from_listed_beats(listed: &[ListedBeat], duration: f64) -> Self {
+        let per_bar = listed.iter().filter_map(|b| b.in_bar).max().unwrap_or(4);
+        let mut bar = 0u32;
+        let mut beats = Vec::with_capacity(listed.len());
+        for (i, item) in listed.iter().enumerate() {
+            let in_bar = item.in_bar.unwrap_or((i % 4) as u8 + 1);
+            if i > 0 && in_bar <= beats.last().map_or(0, |b: &Beat| b.in_bar) {
+                bar += 1;
+            }
+            let strong = if per_bar == 4 { in_bar == 1 || in_bar == 3 } else { in_bar == 1 };
+            beats.push(Beat { time: item.time, strength: 1.0, strong, bar, in_bar });
+        }
+        let bpm = match (beats.first(), beats.last()) {
+            (Some(a), Some(b)) if beats.len() > 1 && b.time > a.time => {
+                60.0 * (beats.len() - 1) as f64 / (b.time - a.time)
+            }
+            _ => 120.0,
+        };
+        Self {
+            duration,
+            tempo: Tempo { bpm, candidates: vec![TempoCandidate { bpm, weight: 1.0 }] },
+            beats,
+            dynamics: Dynamics::constant(3, duration),
+            settings: AnalysisSettings::Listed,
+        }
+    }
+
     /// The beat number (fractional) at `seconds`. Beat `i` of [`Self::beats`] is
     /// exactly `i as f64`; between beats the value is linear, and outside the
     /// detected beats it continues with the nearest inter-beat interval.
@@ -259,6 +289,17 @@ mod tests {
         map.beats.clear();
         assert_eq!(map.seconds_at(4.0), 2.0);
         assert_eq!(map.beat_index_at(1.0), None);
+    }
+
+    #[test]
+    fn from_listed_beats_keeps_bars_and_labels() {
+        let listed: Vec<ListedBeat> = [(0.5, 3), (1.0, 4), (1.5, 1), (2.0, 2), (2.5, 3)]
+            .map(|(time, n)| ListedBeat { time, in_bar: Some(n) })
+            .to_vec();
+        let map = BeatMap::from_listed_beats(&listed, 3.0);
+        let labels: Vec<_> = map.beats.iter().map(|b| (b.bar, b.in_bar, b.strong)).collect();
+        assert_eq!(labels, [(0, 3, true), (0, 4, false), (1, 1, true), (1, 2, false), (1, 3, true)]);
+        assert!((map.tempo.bpm - 120.0).abs() < 1e-9);
     }
 
     #[test]

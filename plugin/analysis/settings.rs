@@ -7,4 +7,6 @@ use serde::{Deserialize, Serialize};
 pub enum AnalysisSettings {
     /// A constant-tempo grid given by the game (a kira clock, authored music): no analysis.
     Constant { bpm: f64, first_beat: f64, beats_per_bar: u8 },
+    /// Beats read from a list (a ground-truth `.beats` file, a MIDI tempo map): no analysis.
+    Listed,
 }
