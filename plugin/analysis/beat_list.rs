@@ -39,7 +39,12 @@ pub fn parse_beat_list(text: &str) -> Result<Vec<ListedBeat>, String> {
         }
         let in_bar = match columns.next() {
             None => None,
-            Some(c) => Some(c.parse::<f64>().ok().filter(|v| *v >= 1.0 && *v < 256.0).ok_or_else(|| bad("expected a beat number in the bar (1 = downbeat)"))? as u8),
+            Some(c) => Some(
+                c.parse::<f64>()
+                    .ok()
+                    .filter(|v| *v >= 1.0 && *v < 256.0)
+                    .ok_or_else(|| bad("expected a beat number in the bar (1 = downbeat)"))? as u8,
+            ),
         };
         beats.push(ListedBeat { time, in_bar });
     }

@@ -82,7 +82,8 @@ fn decode_wav(bytes: &[u8]) -> Result<DecodedSong, String> {
         // Surround layouts differ between files; a centred mix is the safe stereo image.
         _ => audio.samples.iter().map(|&s| Frame { left: s, right: s }).collect(),
     };
-    let sound = StaticSoundData { sample_rate: spec.sample_rate, frames, settings: StaticSoundSettings::new(), slice: None };
+    let sound =
+        StaticSoundData { sample_rate: spec.sample_rate, frames, settings: StaticSoundSettings::new(), slice: None };
     Ok(DecodedSong { audio, sound })
 }
 
@@ -161,7 +162,13 @@ mod tests {
                     assert_eq!(song.sound.frames.len(), 1000);
                     assert_eq!(song.sound.sample_rate, rate);
                     let tolerance = 2.0 / f32::from(1u16 << 7);
-                    let first = if channels == 1 { 0.5 * 0.5 } else if channels % 2 == 0 { 0.0 } else { 0.5 * 0.5 / 3.0 };
+                    let first = if channels == 1 {
+                        0.5 * 0.5
+                    } else if channels % 2 == 0 {
+                        0.0
+                    } else {
+                        0.5 * 0.5 / 3.0
+                    };
                     assert!((song.audio.samples[50] - first).abs() < tolerance, "{bits} {format:?} {channels}");
                     if channels == 2 {
                         assert!((song.sound.frames[50].left - 0.25).abs() < tolerance);

@@ -31,7 +31,15 @@ pub struct ClockEstimator {
 
 impl Default for ClockEstimator {
     fn default() -> Self {
-        Self { anchor: None, last_raw: 0.0, last_now: 0.0, estimate: 0.0, seek_pending_until: None, snap_threshold: 0.05, smoothing: 0.2 }
+        Self {
+            anchor: None,
+            last_raw: 0.0,
+            last_now: 0.0,
+            estimate: 0.0,
+            seek_pending_until: None,
+            snap_threshold: 0.05,
+            smoothing: 0.2,
+        }
     }
 }
 

@@ -14,6 +14,14 @@ use crate::plugin::MusicDanceSettings;
 #[derive(Component)]
 pub struct SongSound(pub(crate) StaticSoundHandle);
 
+impl SongSound {
+    /// The raw position kira last published, in seconds (stale by up to one
+    /// audio callback; [`SongClock`] is the smoothed value to animate with).
+    pub fn position(&self) -> f64 {
+        self.0.position()
+    }
+}
+
 /// Pauses and resumes without a fade, so the clock and the sound stop together.
 const NO_FADE: Tween =
     Tween { start_time: kira::StartTime::Immediate, duration: std::time::Duration::ZERO, easing: kira::Easing::Linear };

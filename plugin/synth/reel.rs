@@ -132,7 +132,13 @@ fn play_bar(mix: &mut Mix, texture: Texture, bar: usize, start: f64, period: f64
         Texture::Full => {
             let figure = FIGURES[(bar / 2 + bar % 2) % FIGURES.len()];
             for (k, step) in figure.into_iter().enumerate() {
-                let accent = if k == 0 { 1.0 } else if k % 2 == 0 { 0.8 } else { 0.65 };
+                let accent = if k == 0 {
+                    1.0
+                } else if k % 2 == 0 {
+                    0.8
+                } else {
+                    0.65
+                };
                 let note = scale_note(root as i32 + step);
                 mix.lead(beat(k as f64 * 0.5), period * 0.48, note_freq(note), gain * accent);
             }

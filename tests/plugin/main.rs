@@ -1,0 +1,6 @@
+//! Headless integration tests of the plugin: `MinimalPlugins`, the asset
+//! server on the project's `assets/` folder, the silent kira backend stepped by
+//! a manual clock. One test binary, since each binary links bevy.
+
+mod clock;
+mod support;

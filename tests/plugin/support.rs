@@ -1,0 +1,39 @@
+//! A headless app whose real time advances by exactly one 60 Hz frame per update.
+
+use std::time::Duration;
+
+use bevy::prelude::*;
+use bevy::time::TimeUpdateStrategy;
+use bevy_music_dance::prelude::*;
+
+pub const FRAME: f64 = 1.0 / 60.0;
+
+/// An app with the plugin on a silent output that follows the (manual) real time.
+pub fn app() -> App {
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        AssetPlugin { file_path: concat!(env!("CARGO_MANIFEST_DIR"), "/assets").into(), ..default() },
+        MusicDancePlugin { audio_output: AudioOutputMode::Silent, ..default() },
+    ))
+    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(FRAME)));
+    app.finish();
+    app.cleanup();
+    app
+}
+
+/// Runs updates until `done` holds (at most `max` updates); panics if it never does.
+pub fn update_until(app: &mut App, max: usize, mut done: impl FnMut(&mut App) -> bool) {
+    for _ in 0..max {
+        app.update();
+        if done(app) {
+            return;
+        }
+    }
+    panic!("condition not reached after {max} updates");
+}
+
+/// The clock of the only song.
+pub fn clock(app: &mut App) -> SongClock {
+    app.world_mut().query::<&SongClock>().single(app.world()).expect("one song").clone()
+}
