@@ -62,6 +62,9 @@ pub struct Segment {
     pub moves: Vec<PlannedMove>,
     /// Length of the segment in beats (the end of its last slot).
     pub length: f64,
+    /// Where its `START` was written (`None` for moves before the first `START`).
+    #[serde(default)]
+    pub origin: Option<SourceLocation>,
 }
 
 /// One primitive movement, placed in time.
