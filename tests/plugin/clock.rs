@@ -5,7 +5,7 @@ use bevy_music_dance::analysis::{BeatMap, parse_beat_list};
 use bevy_music_dance::prelude::*;
 use bevy_music_dance::song::SongSound;
 
-use crate::support::{FRAME, app, clock, update_until};
+use crate::support::{FRAME, app, clock, update_until, wait_until};
 
 /// Spawns the bundled song with its ground-truth beats as the grid and waits until it plays.
 fn playing_reel(app: &mut App) -> (Entity, BeatMap) {
@@ -14,7 +14,7 @@ fn playing_reel(app: &mut App) -> (Entity, BeatMap) {
     let handle = app.world_mut().resource_mut::<Assets<BeatMap>>().add(map.clone());
     let song = app.world().resource::<AssetServer>().load("music/reel.wav");
     let entity = app.world_mut().spawn(SongPlayer::new(song).with_beats(BeatSource::Map(handle))).id();
-    update_until(app, 600, |app| clock(app).is_playing());
+    wait_until(app, |app| clock(app).is_playing());
     (entity, map)
 }
 

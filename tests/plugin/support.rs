@@ -1,6 +1,6 @@
 //! A headless app whose real time advances by exactly one 60 Hz frame per update.
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
@@ -31,6 +31,20 @@ pub fn update_until(app: &mut App, max: usize, mut done: impl FnMut(&mut App) ->
         }
     }
     panic!("condition not reached after {max} updates");
+}
+
+/// Runs updates until `done` holds, giving the asset server's worker threads
+/// wall-clock time between updates (assets load in the background).
+pub fn wait_until(app: &mut App, mut done: impl FnMut(&mut App) -> bool) {
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while Instant::now() < deadline {
+        app.update();
+        if done(app) {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    panic!("condition not reached within 60 s");
 }
 
 /// The clock of the only song.
