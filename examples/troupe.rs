@@ -43,9 +43,12 @@ fn parse_seconds() -> Result<Option<f64>, String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.as_slice() {
         [] => Ok(None),
-        [flag, value] if flag == "--seconds" => {
-            value.parse::<f64>().ok().filter(|s| *s >= 0.0).map(Some).ok_or_else(|| format!("bad --seconds value '{value}'"))
-        }
+        [flag, value] if flag == "--seconds" => value
+            .parse::<f64>()
+            .ok()
+            .filter(|s| *s >= 0.0)
+            .map(Some)
+            .ok_or_else(|| format!("bad --seconds value '{value}'")),
         _ => Err(format!("unexpected arguments {args:?}")),
     }
 }
@@ -65,12 +68,23 @@ fn print_beats(clocks: Query<&SongClock>, beat_maps: Res<Assets<BeatMap>>, playe
         if clock.is_playing() && beats.floor() > previous.floor() && beats >= 0.0 {
             let beat = &map.beats[(beats.floor() as usize).min(map.beats.len() - 1)];
             let kind = if beat.strong { "strong" } else { "weak" };
-            println!("{:7.3} s  beat {:4.0}  bar {:3} beat {}  {kind}", clock.seconds(), beats.floor(), beat.bar + 1, beat.in_bar);
+            println!(
+                "{:7.3} s  beat {:4.0}  bar {:3} beat {}  {kind}",
+                clock.seconds(),
+                beats.floor(),
+                beat.bar + 1,
+                beat.in_bar
+            );
         }
     }
 }
 
-fn stop_when_done(clocks: Query<&SongClock>, run_for: Res<RunFor>, time: Res<Time<Real>>, mut exit: MessageWriter<AppExit>) {
+fn stop_when_done(
+    clocks: Query<&SongClock>,
+    run_for: Res<RunFor>,
+    time: Res<Time<Real>>,
+    mut exit: MessageWriter<AppExit>,
+) {
     let song_over = clocks.iter().any(|c| c.state() == SongState::Finished);
     let time_up = run_for.0.is_some_and(|limit| time.elapsed_secs_f64() >= limit);
     if song_over || time_up {
