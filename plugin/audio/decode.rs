@@ -180,6 +180,21 @@ mod tests {
     }
 
     #[test]
+    fn compressed_formats_decode_through_symphonia() {
+        // Half a second of a 440 Hz sine at half scale, encoded by sox.
+        for name in ["tone.ogg", "tone.flac", "tone.mp3"] {
+            let path = format!("{}/tests/fixtures/audio/{name}", env!("CARGO_MANIFEST_DIR"));
+            let song = decode_song(&std::fs::read(&path).unwrap(), name).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(song.audio.sample_rate, 22_050, "{name}");
+            let seconds = song.audio.duration();
+            assert!((0.49..0.6).contains(&seconds), "{name}: {seconds} s");
+            let rms = (song.audio.samples.iter().map(|s| s * s).sum::<f32>() / song.audio.samples.len() as f32).sqrt();
+            assert!((0.3..0.4).contains(&rms), "{name}: rms {rms}");
+            assert_eq!(song.sound.frames.len(), song.audio.samples.len());
+        }
+    }
+
+    #[test]
     fn malformed_files_give_clear_errors_naming_the_file() {
         let good = wav(2, 44_100, 16, hound::SampleFormat::Int, 4000);
         let mut absurd_channels = good.clone();
