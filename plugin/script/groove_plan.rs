@@ -1,0 +1,91 @@
+//! The resolved hip-hop mapping script: what the hip-hop compiler consumes. Serde, like the
+//! rest of the plan.
+
+use serde::{Deserialize, Serialize};
+
+use super::plan::SourceLocation;
+
+/// A resolved `.groove` script: its intervals in the order written.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GroovePlan {
+    pub file: String,
+    pub intervals: Vec<GrooveInterval>,
+}
+
+/// `START f …`: the mappings in force from frame `start_frame` to the next interval's start
+/// (`end_frame`), the last one to the end of the song (`end_frame: None`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GrooveInterval {
+    /// Animation frame (1 = time 0).
+    pub start_frame: u32,
+    pub end_frame: Option<u32>,
+    pub mappings: Vec<AttributeMapping>,
+    /// `DRUM_NAME x`: the drum object DRUM moves hit when they name none.
+    pub drum_name: Option<String>,
+    /// `DRUM_TYPE same|alternate`: two drumming arms hit together or take turns.
+    pub drum_type: Option<Pairing>,
+    /// `UPDOWNTYPE same|alternate`: two UPDOWN parts move together or in opposition.
+    pub updown_type: Option<Pairing>,
+    /// Where its `START` was written.
+    pub origin: SourceLocation,
+}
+
+/// The moves performed on one musical attribute within an interval.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AttributeMapping {
+    pub attribute: MusicAttribute,
+    /// `RANDOM`: the interval is split into as many random-length subintervals as there are
+    /// moves and one move (with repetition) is picked per subinterval, from a seed.
+    pub random: bool,
+    pub moves: Vec<GrooveMove>,
+    pub origin: SourceLocation,
+}
+
+/// A musical attribute a move can be mapped to (thesis §4.2.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum MusicAttribute {
+    StrongBeat,
+    WeakBeat,
+    LoudDynamics,
+    SoftDynamics,
+}
+
+impl MusicAttribute {
+    /// The script keyword (`STRONG_BEAT`).
+    pub fn keyword(self) -> &'static str {
+        match self {
+            MusicAttribute::StrongBeat => "STRONG_BEAT",
+            MusicAttribute::WeakBeat => "WEAK_BEAT",
+            MusicAttribute::LoudDynamics => "LOUD_DYNAMICS",
+            MusicAttribute::SoftDynamics => "SOFT_DYNAMICS",
+        }
+    }
+
+    /// The attribute of a script keyword (case-insensitive).
+    pub fn from_keyword(word: &str) -> Option<Self> {
+        [Self::StrongBeat, Self::WeakBeat, Self::LoudDynamics, Self::SoftDynamics]
+            .into_iter()
+            .find(|a| a.keyword().eq_ignore_ascii_case(word))
+    }
+}
+
+/// `MOVE: part [, object]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GrooveMove {
+    /// Canonical primitive name (`THROWOBJECT` for `THROW`).
+    pub name: String,
+    /// Scene name of the body part (control) that performs it.
+    pub part: String,
+    /// The scene object DRUM hits (its own or the interval's DRUM_NAME) or THROW tosses.
+    pub object: Option<String>,
+    /// One performance in beats, from the style (two-beat moves take 2).
+    pub beats: f64,
+    pub origin: SourceLocation,
+}
+
+/// Whether a pair of parts moves together or takes turns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Pairing {
+    Same,
+    Alternate,
+}
