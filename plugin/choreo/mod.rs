@@ -1,4 +1,16 @@
 //! Dance styles and the choreography compiler: a resolved script plus a beat
 //! map become a per-dancer timeline. Pure Rust, no bevy types.
 
+mod compile;
+mod foot_state;
+pub mod primitives;
 pub mod style;
+mod timeline;
+
+#[cfg(test)]
+mod tests;
+
+pub use compile::{CompileSettings, CompiledCharacter, Warning, compile, compile_troupe};
+pub use foot_state::{FootState, PlantedFoot};
+pub use primitives::{LegRule, MoveContext, PrimitiveMotion, PrimitiveRegistry, Tracks};
+pub use timeline::{TimedMove, Timeline};

@@ -1,0 +1,342 @@
+//! The choreography compiler: a resolved dance plan plus a beat map become one dancer's
+//! timeline. Moves are laid down in start order; each primitive's motion code reads the
+//! foot state at its start, so a move starts from wherever the previous one left the
+//! controls, and the Celtic constraints are checked against the foot in front.
+
+use std::collections::HashMap;
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+use super::foot_state::{FootState, PlantedFoot};
+use super::primitives::{LegRule, MoveContext, PrimitiveRegistry, Tracks, celtic};
+use super::timeline::{TimedMove, Timeline};
+use crate::analysis::BeatMap;
+use crate::motion::track::{FootKey, Track};
+use crate::motion::{BodyDims, ControlId, FootControl, Side};
+use crate::script::{DancePlan, PartRef, PlannedMove, SourceLocation, TroupePlan};
+
+/// How a plan is turned into a timeline.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CompileSettings {
+    /// Frame rate of `START f` frames (frame 1 is time 0).
+    pub fps: f64,
+    /// Scale distances with the music's dynamics (`DYNAMICS: on`); off uses `constant_level`.
+    pub dynamics: bool,
+    /// The level (1..=5) used when dynamics are off.
+    pub constant_level: u8,
+    /// The dancer's leg length, metres: every distance scales with it.
+    pub leg_length: f32,
+    /// The foot in front at the start.
+    pub front: Side,
+    /// Where the dancer stands at the start (the point between the feet) and its facing.
+    pub position: Vec3,
+    pub facing: f32,
+    /// The whole dance starts this many beats later (`OFFSET:` in a master script).
+    pub offset_beats: f64,
+}
+
+impl Default for CompileSettings {
+    fn default() -> Self {
+        Self {
+            fps: 24.0,
+            dynamics: true,
+            constant_level: 3,
+            leg_length: crate::motion::DEFAULT_LEG_LENGTH,
+            front: Side::Right,
+            position: Vec3::ZERO,
+            facing: 0.0,
+            offset_beats: 0.0,
+        }
+    }
+}
+
+/// Something the compiler did not do as written, with where it was written.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Warning {
+    pub message: String,
+    /// The move's origin (script line first, then routine lines), empty if unknown.
+    pub origin: Vec<SourceLocation>,
+    /// When, in song beats.
+    pub beat: f64,
+}
+
+/// One compiled character of a troupe.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CompiledCharacter {
+    pub id: u32,
+    pub timeline: Timeline,
+    pub warnings: Vec<Warning>,
+}
+
+/// A move waiting to be laid down, with its absolute beats.
+struct Pending<'a> {
+    planned: &'a PlannedMove,
+    segment: usize,
+    index: usize,
+    slot: (f64, f64),
+    motion: (f64, f64),
+    carries_body: bool,
+}
+
+/// Compiles one dance. Segments without `START` follow the previous segment (the first
+/// starts at time 0, i.e. frame 1); a `START` segment that begins before the previous
+/// one ended drops that segment's moves whose slots had not begun (moves already under
+/// way finish unless a new move takes over their control).
+pub fn compile(
+    plan: &DancePlan,
+    beats: &BeatMap,
+    registry: &PrimitiveRegistry,
+    settings: &CompileSettings,
+) -> (Timeline, Vec<Warning>) {
+    let mut warnings = Vec::new();
+    let mut pending = place_segments(plan, beats, registry, settings, &mut warnings);
+    pending.sort_by(|a, b| {
+        a.motion
+            .0
+            .total_cmp(&b.motion.0)
+            .then(b.carries_body.cmp(&a.carries_body))
+            .then(a.segment.cmp(&b.segment))
+            .then(a.index.cmp(&b.index))
+    });
+
+    let dims = BodyDims::from_leg_length(settings.leg_length);
+    let (initial, mut tracks) = initial_state(settings, &dims);
+    let mut state = initial;
+    let mut moves = Vec::with_capacity(pending.len());
+    let mut position_of = HashMap::with_capacity(pending.len());
+    for (i, p) in pending.iter().enumerate() {
+        position_of.insert((p.segment, p.index), i);
+    }
+    for p in &pending {
+        let seconds = |beat: f64| beats.seconds_at(beat);
+        let (start, end) = (seconds(p.motion.0), seconds(p.motion.1));
+        let level =
+            if settings.dynamics { beats.dynamics.level_at(start) } else { settings.constant_level }.clamp(1, 5);
+        state.level = level;
+        let before = state;
+        let name = p.planned.name.as_str();
+        let mut warn = |message: String| {
+            warnings.push(Warning { message, origin: p.planned.origin.clone(), beat: p.motion.0 });
+        };
+        let mut leg = None;
+        let mut used_level = level;
+        let performed = match registry.get(name) {
+            None => {
+                warn(format!("{name}: no motion is registered for this primitive; it is skipped (its slot is kept)"));
+                false
+            }
+            Some(motion) => match resolve_leg(name, p.planned.part.as_ref(), motion.legs(), &state) {
+                Err(message) => {
+                    warn(message);
+                    false
+                }
+                Ok(resolved) => {
+                    leg = resolved;
+                    let mut ctx = MoveContext {
+                        start,
+                        end: end.max(start),
+                        leg: resolved,
+                        level,
+                        turn: p.planned.turn,
+                        dims: &dims,
+                        state: &mut state,
+                        tracks: &mut tracks,
+                    };
+                    let result = motion.apply(&mut ctx);
+                    used_level = ctx.level;
+                    match result {
+                        Ok(()) => true,
+                        Err(why) => {
+                            warn(format!("{name} {why}; it is skipped (its slot is kept)"));
+                            false
+                        }
+                    }
+                }
+            },
+        };
+        settle_state(&mut state, &tracks, &dims);
+        let main = position_of.get(&(p.segment, p.planned.main)).copied().unwrap_or(moves.len());
+        moves.push(TimedMove {
+            name: name.to_string(),
+            part: p.planned.part.clone(),
+            leg,
+            slot_start_beat: p.slot.0,
+            slot_end_beat: p.slot.1,
+            start_beat: p.motion.0,
+            end_beat: p.motion.1,
+            slot_start: seconds(p.slot.0),
+            slot_end: seconds(p.slot.1),
+            start,
+            end,
+            level: used_level,
+            turn: p.planned.turn,
+            main,
+            performed,
+            before,
+            after: state,
+            origin: p.planned.origin.clone(),
+        });
+    }
+    warnings.sort_by(|a, b| a.beat.total_cmp(&b.beat));
+    (Timeline { moves, initial, dims, tracks }, warnings)
+}
+
+/// Compiles every character of a troupe, each with its own `DYNAMICS` and `OFFSET`.
+pub fn compile_troupe(
+    troupe: &TroupePlan,
+    beats: &BeatMap,
+    registry: &PrimitiveRegistry,
+    settings: &CompileSettings,
+) -> Vec<CompiledCharacter> {
+    troupe
+        .characters
+        .iter()
+        .map(|c| {
+            let settings = CompileSettings {
+                dynamics: c.dynamics,
+                offset_beats: settings.offset_beats + c.offset_beats,
+                ..settings.clone()
+            };
+            let (timeline, warnings) = compile(&c.dance, beats, registry, &settings);
+            CompiledCharacter { id: c.id, timeline, warnings }
+        })
+        .collect()
+}
+
+/// Places every segment on the beat grid and collects its moves in absolute beats.
+fn place_segments<'a>(
+    plan: &'a DancePlan,
+    beats: &BeatMap,
+    registry: &PrimitiveRegistry,
+    settings: &CompileSettings,
+    warnings: &mut Vec<Warning>,
+) -> Vec<Pending<'a>> {
+    let fps = if settings.fps.is_finite() && settings.fps > 0.0 { settings.fps } else { 24.0 };
+    let offset = if settings.offset_beats.is_finite() { settings.offset_beats } else { 0.0 };
+    let mut pending: Vec<Pending<'a>> = Vec::new();
+    let mut previous_end: Option<f64> = None;
+    for (segment, seg) in plan.segments.iter().enumerate() {
+        let start = match seg.start_frame {
+            Some(frame) => beats.beat_at(f64::from(frame.max(1) - 1) / fps) + offset,
+            None => previous_end.unwrap_or_else(|| beats.beat_at(0.0) + offset),
+        };
+        if let Some(end) = previous_end
+            && start < end
+        {
+            // The START frame wins: what the earlier segments had not begun is cut.
+            pending.retain(|p| p.slot.0 < start);
+        }
+        for (index, m) in seg.moves.iter().enumerate() {
+            let values = [m.slot_start, m.slot_end, m.start, m.end];
+            if values.iter().any(|v| !v.is_finite()) || m.end < m.start || m.slot_end < m.slot_start {
+                warnings.push(Warning {
+                    message: format!("{}: its timing is not valid; it is skipped", m.name),
+                    origin: m.origin.clone(),
+                    beat: start,
+                });
+                continue;
+            }
+            let carries_body = registry.get(&m.name).is_some_and(|motion| motion.carries_body());
+            pending.push(Pending {
+                planned: m,
+                segment,
+                index,
+                slot: (start + m.slot_start, start + m.slot_end),
+                motion: (start + m.start, start + m.end),
+                carries_body,
+            });
+        }
+        let length = if seg.length.is_finite() { seg.length.max(0.0) } else { 0.0 };
+        previous_end = Some(start + length);
+    }
+    pending
+}
+
+/// The dancer standing in the Celtic position.
+fn initial_state(settings: &CompileSettings, dims: &BodyDims) -> (FootState, Tracks) {
+    let position = if settings.position.is_finite() { settings.position } else { Vec3::ZERO };
+    let facing = if settings.facing.is_finite() { settings.facing } else { 0.0 };
+    let feet = celtic::initial_feet(Vec3::new(position.x, 0.0, position.z), facing, settings.front, dims.leg);
+    let keys = feet.map(|(base, yaw)| {
+        let dir = Vec3::new(yaw.sin(), 0.0, yaw.cos());
+        FootKey {
+            control: FootControl { position: base + dir * dims.ball_forward, yaw, pitch: 0.0, knee_out: 0.0 },
+            base,
+        }
+    });
+    let tracks = Tracks {
+        feet: keys.map(Track::new),
+        jumps: Track::new((0.0, 0.0)),
+        facing: Track::new(facing),
+        twist: Track::new(0.0),
+    };
+    let state = FootState {
+        front: settings.front,
+        planted: feet.map(|(position, yaw)| PlantedFoot { position, yaw }),
+        airborne: [false; 2],
+        level: settings.constant_level.clamp(1, 5),
+        facing,
+        lift_level: [None; 2],
+        long_step_level: None,
+    };
+    (state, tracks)
+}
+
+/// Which leg a move is done with, checking the Celtic front/back constraints.
+fn resolve_leg(name: &str, part: Option<&PartRef>, rule: LegRule, state: &FootState) -> Result<Option<Side>, String> {
+    let named = match part {
+        None => None,
+        Some(PartRef::LeftLeg) => Some(Side::Left),
+        Some(PartRef::RightLeg) => Some(Side::Right),
+        Some(PartRef::FrontLeg) => Some(state.front),
+        Some(PartRef::BackLeg) => Some(state.back()),
+        Some(PartRef::Control(control)) => match ControlId::from_thesis_name(control) {
+            Some(ControlId::LeftLeg) => Some(Side::Left),
+            Some(ControlId::RightLeg) => Some(Side::Right),
+            _ if rule == LegRule::Body => None,
+            _ => {
+                return Err(format!(
+                    "{name} is a leg move and cannot be done by {control}; it is skipped (its slot is kept)"
+                ));
+            }
+        },
+    };
+    let role = |side: Side| if side == state.front { "front" } else { "back" };
+    let leg_name = |side: Side| match side {
+        Side::Left => "LeftLeg",
+        Side::Right => "RightLeg",
+    };
+    let constrained = |wanted: Side, must: &str| match named {
+        Some(side) if side != wanted => Err(format!(
+            "{name} is done only by the {must} foot, but {} is the {} foot here; it is skipped (its slot is kept)",
+            leg_name(side),
+            role(side)
+        )),
+        _ => Ok(Some(wanted)),
+    };
+    match rule {
+        LegRule::Body => Ok(None),
+        LegRule::Optional => Ok(named),
+        LegRule::Any => Ok(Some(named.unwrap_or(state.front))),
+        LegRule::Front => constrained(state.front, "front"),
+        LegRule::Back => constrained(state.back(), "back"),
+    }
+}
+
+/// Brings the state up to date with the tracks: planted spots, airborne feet, facing and
+/// which foot is in front (the one further along the facing; unchanged when level).
+fn settle_state(state: &mut FootState, tracks: &Tracks, dims: &BodyDims) {
+    let keys = [tracks.feet[0].final_value(), tracks.feet[1].final_value()];
+    state.facing = tracks.facing.final_value();
+    for side in Side::BOTH {
+        let key = keys[side.index()];
+        state.planted[side.index()] = PlantedFoot { position: key.base, yaw: key.control.yaw };
+        state.airborne[side.index()] = key.control.position.y > 1e-3 * dims.leg;
+    }
+    let forward = Vec3::new(state.facing.sin(), 0.0, state.facing.cos());
+    let lead = (keys[0].base - keys[1].base).dot(forward);
+    if lead.abs() > 0.02 * dims.leg {
+        state.front = if lead > 0.0 { Side::Left } else { Side::Right };
+    }
+}

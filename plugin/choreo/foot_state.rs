@@ -1,0 +1,51 @@
+//! Which foot is in front, where the feet stand, which are in the air and the current
+//! dynamics level: the Celtic constraints (thesis §5.4) are checked against this.
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+use crate::motion::Side;
+
+/// Where a foot stands (or will stand once it is put down): the floor point under its
+/// ankle and the direction its toes point.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PlantedFoot {
+    pub position: Vec3,
+    pub yaw: f32,
+}
+
+/// The dancer's feet at a move boundary.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FootState {
+    /// The foot in front in the Celtic position.
+    pub front: Side,
+    /// Each foot's planted spot, `[left, right]`.
+    pub planted: [PlantedFoot; 2],
+    /// Whether each foot is off the floor, `[left, right]`.
+    pub airborne: [bool; 2],
+    /// The dynamics level (1..=5) at the latest move start.
+    pub level: u8,
+    /// The dancer's facing (yaw about +Y; 0 faces +Z).
+    pub facing: f32,
+    /// The level of the LiftLeg that raised each leg (DropLeg/DropLegBehind reuse it).
+    pub lift_level: [Option<u8>; 2],
+    /// The level of the latest LongStep (SlideBehindStep reuses it).
+    pub long_step_level: Option<u8>,
+}
+
+impl FootState {
+    /// The foot behind.
+    pub fn back(&self) -> Side {
+        self.front.other()
+    }
+
+    /// The planted spot of a foot.
+    pub fn foot(&self, side: Side) -> &PlantedFoot {
+        &self.planted[side.index()]
+    }
+
+    /// Whether a foot is off the floor.
+    pub fn is_airborne(&self, side: Side) -> bool {
+        self.airborne[side.index()]
+    }
+}

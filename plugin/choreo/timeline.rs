@@ -1,0 +1,121 @@
+//! A compiled dance for one dancer: its moves in beats and seconds, the foot state at
+//! every move boundary, and the control tracks that `sample` evaluates.
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+use super::foot_state::FootState;
+use super::primitives::Tracks;
+use crate::motion::{BodyDims, Controls, LocatorControl, Side, UpperBodyControl};
+use crate::script::{PartRef, SourceLocation, TurnSpec};
+
+/// One primitive placed on the song's time line.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TimedMove {
+    /// Canonical primitive name.
+    pub name: String,
+    /// The part the script asked for.
+    pub part: Option<PartRef>,
+    /// The leg it was done with (`None`: the whole body or both feet).
+    pub leg: Option<Side>,
+    /// Its slot and its motion (after rests), in song beats.
+    pub slot_start_beat: f64,
+    pub slot_end_beat: f64,
+    pub start_beat: f64,
+    pub end_beat: f64,
+    /// The same in song seconds.
+    pub slot_start: f64,
+    pub slot_end: f64,
+    pub start: f64,
+    pub end: f64,
+    /// The dynamics level the move used (fixed at its start, or its pair's).
+    pub level: u8,
+    pub turn: Option<TurnSpec>,
+    /// Index in [`Timeline::moves`] of the main movement this one runs with.
+    pub main: usize,
+    /// False when the move was skipped (wrong foot, unknown name…): it keeps its slot
+    /// and the controls hold still for it.
+    pub performed: bool,
+    /// The foot state when it starts and once it is laid down.
+    pub before: FootState,
+    pub after: FootState,
+    /// Where it was written (script line first, then the routine lines it came through).
+    pub origin: Vec<SourceLocation>,
+}
+
+/// The compiled dance of one dancer.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Timeline {
+    /// Every move, sorted by start time.
+    pub moves: Vec<TimedMove>,
+    /// The foot state before the first move.
+    pub initial: FootState,
+    pub dims: BodyDims,
+    pub tracks: Tracks,
+}
+
+impl Timeline {
+    /// Every control's pose at song time `t` seconds.
+    pub fn sample(&self, t: f64) -> Controls {
+        let mut controls = Controls::default();
+        self.sample_into(t, &mut controls);
+        controls
+    }
+
+    /// Writes every control's pose at song time `t` into `out`: a binary search per
+    /// track and a curve evaluation; no allocation. The upper body stays halfway between
+    /// the feet's bases at standing height, raised with the supporting foot's heel and by
+    /// jumps, and lowered where a foot would otherwise be out of the leg's reach.
+    pub fn sample_into(&self, t: f64, out: &mut Controls) {
+        let d = &self.dims;
+        let left = self.tracks.feet[0].value(t);
+        let right = self.tracks.feet[1].value(t);
+        let (body_jump, feet_jump) = self.tracks.jumps.value(t);
+        let facing = self.tracks.facing.value(t);
+        let twist = self.tracks.twist.value(t);
+        let mut feet = [left.control, right.control];
+        let ankles = feet.map(|f| f.ankle(d));
+        let rise = (ankles[0].y.min(ankles[1].y) - d.ankle_height).max(0.0);
+        let centre = (left.base + right.base) * 0.5;
+        let centre = Vec3::new(centre.x, 0.0, centre.z);
+        let yaw = facing + twist;
+        let torso_left = Vec3::new(yaw.cos(), 0.0, -yaw.sin());
+        let mut pelvis_y = d.pelvis_height + rise + body_jump;
+        let reach = d.reach();
+        for (side, ankle) in Side::BOTH.into_iter().zip(ankles) {
+            let hip = centre + torso_left * (side.sign() * d.hip_half_width);
+            let h2 = (hip.x - ankle.x).powi(2) + (hip.z - ankle.z).powi(2);
+            if h2 < reach * reach {
+                pelvis_y = pelvis_y.min(ankle.y + feet_jump + (reach * reach - h2).sqrt());
+            }
+        }
+        for foot in &mut feet {
+            foot.position.y += feet_jump;
+        }
+        out.locator = LocatorControl { position: centre, yaw: facing };
+        out.upper_body = UpperBodyControl { position: Vec3::new(centre.x, pelvis_y, centre.z), yaw, pitch: 0.0 };
+        out.left_leg = feet[0];
+        out.right_leg = feet[1];
+        out.left_arm.hand = Controls::relaxed_hand(Side::Left, d);
+        out.right_arm.hand = Controls::relaxed_hand(Side::Right, d);
+        out.head = Default::default();
+        out.left_ear = Default::default();
+        out.right_ear = Default::default();
+    }
+
+    /// When the last move ends, seconds (0 for an empty dance).
+    pub fn end(&self) -> f64 {
+        self.moves.iter().map(|m| m.end.max(m.slot_end)).fold(0.0, f64::max)
+    }
+
+    /// The index of the latest move that has started by `t`.
+    pub fn move_index_at(&self, t: f64) -> Option<usize> {
+        self.moves.partition_point(|m| m.start <= t).checked_sub(1)
+    }
+
+    /// The foot state at `t`: the state once the latest move started by `t` is laid down
+    /// (the initial state before any).
+    pub fn foot_state_at(&self, t: f64) -> &FootState {
+        self.move_index_at(t).map_or(&self.initial, |i| &self.moves[i].after)
+    }
+}

@@ -1,0 +1,285 @@
+//! Rig controls: what a timeline sample sets and what the rig solves from.
+//! These are the thesis rig's controls (`Locator`, `upperBodyGroup`, `LeftLegCtrl`,
+//! `RightLegCtrl`, plus arm, head and ear controls for other styles).
+//!
+//! Space: the dancer's stage space, metres, Y up, the floor at `y = 0`. A dancer that
+//! has not turned faces +Z, so its left is +X. Yaw is a rotation about +Y (positive
+//! turns the dancer to its left); pitch is about the control's own X axis.
+
+use glam::{Quat, Vec3};
+use serde::{Deserialize, Serialize};
+
+use super::dims::BodyDims;
+
+/// Left or right side of the body.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Side {
+    Left,
+    Right,
+}
+
+impl Side {
+    /// The other side.
+    pub fn other(self) -> Self {
+        match self {
+            Side::Left => Side::Right,
+            Side::Right => Side::Left,
+        }
+    }
+
+    /// +1 for left (+X when facing +Z), −1 for right.
+    pub fn sign(self) -> f32 {
+        match self {
+            Side::Left => 1.0,
+            Side::Right => -1.0,
+        }
+    }
+
+    /// 0 for left, 1 for right: the index into per-side arrays.
+    pub fn index(self) -> usize {
+        match self {
+            Side::Left => 0,
+            Side::Right => 1,
+        }
+    }
+
+    /// Both sides, left first.
+    pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
+}
+
+/// The named controls of the rig.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum ControlId {
+    Locator,
+    UpperBody,
+    LeftLeg,
+    RightLeg,
+    LeftArm,
+    RightArm,
+    Head,
+    LeftEar,
+    RightEar,
+}
+
+impl ControlId {
+    /// Every control, in a fixed order.
+    pub const ALL: [ControlId; 9] = [
+        ControlId::Locator,
+        ControlId::UpperBody,
+        ControlId::LeftLeg,
+        ControlId::RightLeg,
+        ControlId::LeftArm,
+        ControlId::RightArm,
+        ControlId::Head,
+        ControlId::LeftEar,
+        ControlId::RightEar,
+    ];
+
+    /// The control's scene name in the thesis rig (what a master script maps to).
+    pub fn thesis_name(self) -> &'static str {
+        match self {
+            ControlId::Locator => "Locator",
+            ControlId::UpperBody => "upperBodyGroup",
+            ControlId::LeftLeg => "LeftLegCtrl",
+            ControlId::RightLeg => "RightLegCtrl",
+            ControlId::LeftArm => "LeftArmCtrl",
+            ControlId::RightArm => "RightArmCtrl",
+            ControlId::Head => "HeadCtrl",
+            ControlId::LeftEar => "LeftEarCtrl",
+            ControlId::RightEar => "RightEarCtrl",
+        }
+    }
+
+    /// The control with this thesis name (case-insensitive).
+    pub fn from_thesis_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.thesis_name().eq_ignore_ascii_case(name))
+    }
+
+    /// The leg control of a side.
+    pub fn leg(side: Side) -> Self {
+        match side {
+            Side::Left => ControlId::LeftLeg,
+            Side::Right => ControlId::RightLeg,
+        }
+    }
+}
+
+/// The dancer's root on the stage: a point on the floor between the feet and the facing.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct LocatorControl {
+    pub position: Vec3,
+    pub yaw: f32,
+}
+
+/// The upper body (`upperBodyGroup`): the pelvis position (between the hip joints) and
+/// the torso's orientation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct UpperBodyControl {
+    pub position: Vec3,
+    pub yaw: f32,
+    /// Forward lean (positive leans forward).
+    pub pitch: f32,
+}
+
+impl UpperBodyControl {
+    /// The torso's rotation: yaw, then lean.
+    pub fn rotation(&self) -> Quat {
+        Quat::from_rotation_y(self.yaw) * Quat::from_rotation_x(self.pitch)
+    }
+}
+
+/// A foot IK control (`LeftLegCtrl`/`RightLegCtrl`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct FootControl {
+    /// The ball of the foot: the contact point, at `y = 0` when the foot is down.
+    pub position: Vec3,
+    /// Where the toes point (turn-out included), about +Y.
+    pub yaw: f32,
+    /// Heel raise about the ball: 0 = flat, positive = on the ball of the foot.
+    pub pitch: f32,
+    /// Rotation of the knee's pole about the hip–ankle line, outwards positive
+    /// (0 = the knee points where the toes point).
+    pub knee_out: f32,
+}
+
+impl FootControl {
+    /// The foot's rotation: yaw, then heel raise (toes pitch down).
+    pub fn rotation(&self) -> Quat {
+        Quat::from_rotation_y(self.yaw) * Quat::from_rotation_x(self.pitch)
+    }
+
+    /// Where the ankle joint is for this control.
+    pub fn ankle(&self, dims: &BodyDims) -> Vec3 {
+        self.position - self.rotation() * Vec3::new(0.0, -dims.ankle_height, dims.ball_forward)
+    }
+
+    /// The horizontal direction the toes point.
+    pub fn forward(&self) -> Vec3 {
+        Vec3::new(self.yaw.sin(), 0.0, self.yaw.cos())
+    }
+}
+
+/// An arm control: the hand (wrist) target in the upper body's frame, relative to the
+/// shoulder joint, metres.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ArmControl {
+    pub hand: Vec3,
+}
+
+/// The head control, relative to the torso.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct HeadControl {
+    pub yaw: f32,
+    /// Nod (positive looks down).
+    pub pitch: f32,
+    pub roll: f32,
+}
+
+impl HeadControl {
+    pub fn rotation(&self) -> Quat {
+        Quat::from_rotation_y(self.yaw) * Quat::from_rotation_x(self.pitch) * Quat::from_rotation_z(self.roll)
+    }
+}
+
+/// An ear control (the bunny character's ears), relative to the head.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct EarControl {
+    /// Forward/back flop.
+    pub pitch: f32,
+    /// Sideways flop.
+    pub roll: f32,
+}
+
+impl EarControl {
+    pub fn rotation(&self) -> Quat {
+        Quat::from_rotation_x(self.pitch) * Quat::from_rotation_z(self.roll)
+    }
+}
+
+/// Every control's pose at one moment.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Controls {
+    pub locator: LocatorControl,
+    pub upper_body: UpperBodyControl,
+    pub left_leg: FootControl,
+    pub right_leg: FootControl,
+    pub left_arm: ArmControl,
+    pub right_arm: ArmControl,
+    pub head: HeadControl,
+    pub left_ear: EarControl,
+    pub right_ear: EarControl,
+}
+
+impl Controls {
+    /// The foot control of a side.
+    pub fn foot(&self, side: Side) -> &FootControl {
+        match side {
+            Side::Left => &self.left_leg,
+            Side::Right => &self.right_leg,
+        }
+    }
+
+    /// The foot control of a side, mutably.
+    pub fn foot_mut(&mut self, side: Side) -> &mut FootControl {
+        match side {
+            Side::Left => &mut self.left_leg,
+            Side::Right => &mut self.right_leg,
+        }
+    }
+
+    /// The arm control of a side.
+    pub fn arm(&self, side: Side) -> &ArmControl {
+        match side {
+            Side::Left => &self.left_arm,
+            Side::Right => &self.right_arm,
+        }
+    }
+
+    /// Where a relaxed arm hangs: straight down at the side, hands slightly forward and out.
+    pub fn relaxed_hand(side: Side, dims: &BodyDims) -> Vec3 {
+        Vec3::new(side.sign() * 0.03 * dims.leg, -0.6 * dims.leg, 0.04 * dims.leg)
+    }
+
+    /// Standing at the stage origin facing +Z with both feet flat side by side, turned
+    /// out by `turn_out` radians, arms relaxed.
+    pub fn standing(dims: &BodyDims, turn_out: f32) -> Self {
+        let mut c = Self {
+            upper_body: UpperBodyControl { position: Vec3::new(0.0, dims.pelvis_height, 0.0), ..Default::default() },
+            left_arm: ArmControl { hand: Self::relaxed_hand(Side::Left, dims) },
+            right_arm: ArmControl { hand: Self::relaxed_hand(Side::Right, dims) },
+            ..Default::default()
+        };
+        for side in Side::BOTH {
+            let yaw = side.sign() * turn_out;
+            let ball = Vec3::new(side.sign() * dims.hip_half_width, 0.0, 0.0)
+                + Vec3::new(yaw.sin(), 0.0, yaw.cos()) * dims.ball_forward;
+            *c.foot_mut(side) = FootControl { position: ball, yaw, pitch: 0.0, knee_out: 0.0 };
+        }
+        c
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thesis_names_round_trip() {
+        for c in ControlId::ALL {
+            assert_eq!(ControlId::from_thesis_name(c.thesis_name()), Some(c));
+        }
+        assert_eq!(ControlId::from_thesis_name("leftlegctrl"), Some(ControlId::LeftLeg));
+        assert_eq!(ControlId::from_thesis_name("nope"), None);
+    }
+
+    #[test]
+    fn flat_foot_ankle_is_above_and_behind_the_ball() {
+        let dims = BodyDims::default();
+        let foot = FootControl { position: Vec3::new(0.0, 0.0, 1.0), ..Default::default() };
+        let ankle = foot.ankle(&dims);
+        assert!((ankle - Vec3::new(0.0, dims.ankle_height, 1.0 - dims.ball_forward)).length() < 1e-6);
+        let raised = FootControl { pitch: 0.5, ..foot };
+        assert!(raised.ankle(&dims).y > ankle.y);
+        assert!((raised.ankle(&dims) - raised.position).length() - (ankle - foot.position).length() < 1e-6);
+    }
+}

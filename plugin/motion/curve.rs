@@ -1,0 +1,143 @@
+//! The thesis's motion curves (eq. 4.1–4.3) as functions of normalised time
+//! `u` = (t − start) / (end − start), clamped to `0..=1`.
+
+use std::f32::consts::{FRAC_PI_2, PI};
+
+use serde::{Deserialize, Serialize};
+
+/// Eq. 4.1: ease-in-ease-out, `(sin(uπ − π/2) + 1) / 2`: 0 → 1 with zero slope at both ends.
+pub fn ease(u: f32) -> f32 {
+    let u = u.clamp(0.0, 1.0);
+    ((u * PI - FRAC_PI_2).sin() + 1.0) / 2.0
+}
+
+/// Eq. 4.3 with `c = π / total`: half a sine period, 0 → 1 → 0 (a lift and a set-down).
+pub fn sine_arc(u: f32) -> f32 {
+    (u.clamp(0.0, 1.0) * PI).sin()
+}
+
+/// Eq. 4.3 with `c = π / (2·total)` (the thesis's Cross): a quarter period, 0 → 1, fast
+/// start and a soft arrival.
+pub fn sine_rise(u: f32) -> f32 {
+    (u.clamp(0.0, 1.0) * FRAC_PI_2).sin()
+}
+
+/// The Jump curve (eq. 4.3 from π to 4π, thesis fig. 4.4, 4.6) split into thirds: a small
+/// knee dip to prepare, the flight, a small dip on landing. Returns `(body, feet)` offsets
+/// for an apex `height` and a knee `dip`: the body follows the whole curve, the feet only
+/// the flight third (they never go below where they stand).
+pub fn jump(u: f32, height: f32, dip: f32) -> (f32, f32) {
+    let u = u.clamp(0.0, 1.0);
+    let third = (u * 3.0).min(2.999_999);
+    let section = third.floor();
+    let s = (third - section) * PI;
+    let wave = s.sin();
+    if section == 1.0 { (height * wave, height * wave) } else { (-dip * wave, 0.0) }
+}
+
+/// How a motion's progress runs from 0 to 1 over its (optionally windowed) time.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Shape {
+    /// [`ease`] (eq. 4.1–4.2).
+    Ease,
+    /// [`sine_rise`] (eq. 4.3, quarter period).
+    SineRise,
+}
+
+/// A progress curve 0 → 1 that moves only inside `window` (a sub-range of the move's
+/// normalised time), holding 0 before it and 1 after it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Progress {
+    pub shape: Shape,
+    pub window: (f32, f32),
+}
+
+impl Progress {
+    /// Ease over the whole move.
+    pub const EASE: Self = Self { shape: Shape::Ease, window: (0.0, 1.0) };
+    /// Quarter sine over the whole move.
+    pub const SINE_RISE: Self = Self { shape: Shape::SineRise, window: (0.0, 1.0) };
+
+    /// Ease inside `start..end` of the move's normalised time.
+    pub const fn ease_within(start: f32, end: f32) -> Self {
+        Self { shape: Shape::Ease, window: (start, end) }
+    }
+
+    /// Progress at normalised time `u`.
+    pub fn at(&self, u: f32) -> f32 {
+        let (a, b) = self.window;
+        let v = if b > a {
+            (u - a) / (b - a)
+        } else if u >= b {
+            1.0
+        } else {
+            0.0
+        };
+        match self.shape {
+            Shape::Ease => ease(v),
+            Shape::SineRise => sine_rise(v),
+        }
+    }
+}
+
+/// Eq. 4.2 for scalars: `from + p·(to − from)`.
+pub fn mix(from: f32, to: f32, p: f32) -> f32 {
+    from + p * (to - from)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ease_matches_eq_4_1() {
+        assert_eq!(ease(0.0), 0.0);
+        assert!((ease(1.0) - 1.0).abs() < 1e-6);
+        assert!((ease(0.5) - 0.5).abs() < 1e-6);
+        assert!((ease(0.25) - (1.0 - (PI / 4.0).cos()) / 2.0).abs() < 1e-6);
+        assert_eq!(ease(-3.0), 0.0);
+        assert!((ease(7.0) - 1.0).abs() < 1e-6);
+        let mut prev = 0.0;
+        for k in 1..=100 {
+            let v = ease(k as f32 / 100.0);
+            assert!(v >= prev);
+            prev = v;
+        }
+    }
+
+    #[test]
+    fn sine_curves_match_eq_4_3() {
+        assert_eq!(sine_arc(0.0), 0.0);
+        assert!((sine_arc(0.5) - 1.0).abs() < 1e-6);
+        assert!(sine_arc(1.0).abs() < 1e-6);
+        assert!((sine_rise(1.0) - 1.0).abs() < 1e-6);
+        assert!((sine_rise(1.0 / 3.0) - 0.5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn jump_dips_flies_and_dips() {
+        let (body, feet) = jump(1.0 / 6.0, 0.2, 0.05);
+        assert!((body + 0.05).abs() < 1e-6 && feet == 0.0);
+        let (body, feet) = jump(0.5, 0.2, 0.05);
+        assert!((body - 0.2).abs() < 1e-6 && (feet - 0.2).abs() < 1e-6);
+        let (body, feet) = jump(5.0 / 6.0, 0.2, 0.05);
+        assert!((body + 0.05).abs() < 1e-5 && feet == 0.0);
+        for k in 0..=300 {
+            let (_, feet) = jump(k as f32 / 300.0, 0.2, 0.05);
+            assert!(feet >= 0.0);
+        }
+        assert!(jump(0.0, 0.2, 0.05).0.abs() < 1e-6 && jump(1.0, 0.2, 0.05).0.abs() < 1e-4);
+    }
+
+    #[test]
+    fn windowed_progress_holds_outside_its_window() {
+        let p = Progress::ease_within(1.0 / 3.0, 2.0 / 3.0);
+        assert_eq!(p.at(0.2), 0.0);
+        assert!((p.at(0.5) - 0.5).abs() < 1e-5);
+        assert!((p.at(0.9) - 1.0).abs() < 1e-6);
+        let step = Progress::ease_within(0.5, 0.5);
+        assert_eq!(step.at(0.4), 0.0);
+        assert_eq!(step.at(0.5), 1.0);
+        assert!((mix(2.0, 4.0, 0.25) - 2.5).abs() < 1e-6);
+    }
+}

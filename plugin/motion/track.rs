@@ -1,0 +1,298 @@
+//! Primitive evaluation: each control's motion over time as a sorted track of
+//! parametric segments (from/to keys plus the thesis curves). Sampling a track is a
+//! binary search and one curve evaluation; it never allocates.
+
+use glam::{Quat, Vec3};
+use serde::{Deserialize, Serialize};
+
+use super::controls::FootControl;
+use super::curve::{Progress, jump, mix, sine_arc};
+
+/// One parametric segment of a control's motion.
+pub trait Motion {
+    type Value: Copy;
+    /// Start time, seconds.
+    fn start(&self) -> f64;
+    /// End time, seconds (≥ start).
+    fn end(&self) -> f64;
+    /// The value at `t` inside `start..end`.
+    fn at(&self, t: f64) -> Self::Value;
+    /// The value the segment leaves the control at.
+    fn last(&self) -> Self::Value;
+}
+
+/// Normalised time of `t` in `start..end`, clamped to `0..=1`.
+pub fn unit_time(t: f64, start: f64, end: f64) -> f32 {
+    if end > start { ((t - start) / (end - start)).clamp(0.0, 1.0) as f32 } else { 1.0 }
+}
+
+/// A control's motions sorted by start time. Before the first one the control holds
+/// `initial`; after a motion ends it holds that motion's last value until the next
+/// starts. A motion that starts while the previous one still runs takes over from there
+/// (it should start from [`Track::value`] at its start for the control not to jump).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Track<M: Motion> {
+    pub initial: M::Value,
+    pub motions: Vec<M>,
+}
+
+impl<M: Motion> Track<M> {
+    pub fn new(initial: M::Value) -> Self {
+        Self { initial, motions: Vec::new() }
+    }
+
+    /// The control's value at `t`.
+    pub fn value(&self, t: f64) -> M::Value {
+        let next = self.motions.partition_point(|m| m.start() <= t);
+        match next.checked_sub(1).map(|i| &self.motions[i]) {
+            None => self.initial,
+            Some(m) if t < m.end() => m.at(t),
+            Some(m) => m.last(),
+        }
+    }
+
+    /// The value after every motion so far.
+    pub fn final_value(&self) -> M::Value {
+        self.motions.last().map_or(self.initial, Motion::last)
+    }
+
+    /// When the latest motion ends (−∞ when there is none).
+    pub fn busy_until(&self) -> f64 {
+        self.motions.last().map_or(f64::NEG_INFINITY, Motion::end)
+    }
+
+    /// Appends a motion; motions must come in start order (an earlier start is moved up
+    /// to the last start so the track stays sorted).
+    pub fn push(&mut self, mut motion: M)
+    where
+        M: Retime,
+    {
+        if let Some(last) = self.motions.last()
+            && motion.start() < last.start()
+        {
+            motion.retime(last.start());
+        }
+        self.motions.push(motion);
+    }
+}
+
+/// Motions whose start can be moved (used to keep tracks sorted).
+pub trait Retime {
+    fn retime(&mut self, start: f64);
+}
+
+/// A foot control plus where the foot "belongs" on the floor (its base: the planted spot
+/// the body balances over; unchanged while a leg is only lifted).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct FootKey {
+    pub control: FootControl,
+    pub base: Vec3,
+}
+
+/// A rotation of a whole motion about a vertical axis through `pivot` (Turn).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Orbit {
+    pub pivot: Vec3,
+    /// Total angle about +Y, radians.
+    pub angle: f32,
+}
+
+/// A foot moving from one key to another: the horizontal position, yaw, heel pitch, knee
+/// pole and base follow `path`, the height follows `rise`; `lift` (a sine arc, eq. 4.3)
+/// raises the foot on the way inside `lift_window`; an `orbit` turns everything about a
+/// pivot as it goes.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FootMotion {
+    pub start: f64,
+    pub end: f64,
+    pub from: FootKey,
+    pub to: FootKey,
+    pub path: Progress,
+    pub rise: Progress,
+    pub lift: f32,
+    pub lift_window: (f32, f32),
+    pub orbit: Option<Orbit>,
+}
+
+impl FootMotion {
+    /// A move from `from` to `to` along `path` (height included) with no lift and no orbit.
+    pub fn new(start: f64, end: f64, from: FootKey, to: FootKey, path: Progress) -> Self {
+        Self { start, end, from, to, path, rise: path, lift: 0.0, lift_window: (0.0, 1.0), orbit: None }
+    }
+
+    /// The same move with the height following `rise` instead of the path.
+    pub fn rising(self, rise: Progress) -> Self {
+        Self { rise, ..self }
+    }
+
+    /// The same move raised by a sine arc of `height` inside `window`.
+    pub fn lifted(self, height: f32, window: (f32, f32)) -> Self {
+        Self { lift: height, lift_window: window, ..self }
+    }
+
+    /// The same move turned about `pivot` by `angle` as it goes.
+    pub fn orbiting(self, pivot: Vec3, angle: f32) -> Self {
+        Self { orbit: Some(Orbit { pivot, angle }), ..self }
+    }
+
+    fn eval(&self, u: f32) -> FootKey {
+        let p = self.path.at(u);
+        let (a, b) = (&self.from.control, &self.to.control);
+        let mut position = a.position.lerp(b.position, p);
+        position.y = mix(a.position.y, b.position.y, self.rise.at(u));
+        let mut yaw = mix(a.yaw, b.yaw, p);
+        let mut base = self.from.base.lerp(self.to.base, p);
+        let (w0, w1) = self.lift_window;
+        if self.lift != 0.0 && w1 > w0 {
+            position.y += self.lift * sine_arc((u - w0) / (w1 - w0));
+        }
+        if let Some(orbit) = self.orbit {
+            let q = Quat::from_rotation_y(orbit.angle * p);
+            position = orbit.pivot + q * (position - orbit.pivot);
+            base = orbit.pivot + q * (base - orbit.pivot);
+            yaw += orbit.angle * p;
+        }
+        let control =
+            FootControl { position, yaw, pitch: mix(a.pitch, b.pitch, p), knee_out: mix(a.knee_out, b.knee_out, p) };
+        FootKey { control, base }
+    }
+}
+
+impl Motion for FootMotion {
+    type Value = FootKey;
+    fn start(&self) -> f64 {
+        self.start
+    }
+    fn end(&self) -> f64 {
+        self.end
+    }
+    fn at(&self, t: f64) -> FootKey {
+        self.eval(unit_time(t, self.start, self.end))
+    }
+    fn last(&self) -> FootKey {
+        self.eval(1.0)
+    }
+}
+
+impl Retime for FootMotion {
+    fn retime(&mut self, start: f64) {
+        self.start = start;
+        self.end = self.end.max(start);
+    }
+}
+
+/// A jump of the whole body (Hop, ShortHop, HopForward): the thesis's π..4π sine. The
+/// value is `(body, feet)`: the pelvis offset (dips before and after) and the offset of
+/// every foot (only the flight). Both are 0 outside the jump.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JumpMotion {
+    pub start: f64,
+    pub end: f64,
+    /// Apex of the flight, metres.
+    pub height: f32,
+    /// Depth of the knee dips, metres.
+    pub dip: f32,
+}
+
+impl Motion for JumpMotion {
+    type Value = (f32, f32);
+    fn start(&self) -> f64 {
+        self.start
+    }
+    fn end(&self) -> f64 {
+        self.end
+    }
+    fn at(&self, t: f64) -> (f32, f32) {
+        jump(unit_time(t, self.start, self.end), self.height, self.dip)
+    }
+    fn last(&self) -> (f32, f32) {
+        (0.0, 0.0)
+    }
+}
+
+impl Retime for JumpMotion {
+    fn retime(&mut self, start: f64) {
+        self.start = start;
+        self.end = self.end.max(start);
+    }
+}
+
+/// A scalar (facing, torso twist, lean…) eased from one value to another.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ScalarMotion {
+    pub start: f64,
+    pub end: f64,
+    pub from: f32,
+    pub to: f32,
+    pub path: Progress,
+}
+
+impl Motion for ScalarMotion {
+    type Value = f32;
+    fn start(&self) -> f64 {
+        self.start
+    }
+    fn end(&self) -> f64 {
+        self.end
+    }
+    fn at(&self, t: f64) -> f32 {
+        mix(self.from, self.to, self.path.at(unit_time(t, self.start, self.end)))
+    }
+    fn last(&self) -> f32 {
+        self.to
+    }
+}
+
+impl Retime for ScalarMotion {
+    fn retime(&mut self, start: f64) {
+        self.start = start;
+        self.end = self.end.max(start);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn key(x: f32) -> FootKey {
+        FootKey { control: FootControl { position: Vec3::new(x, 0.0, 0.0), ..Default::default() }, base: Vec3::X * x }
+    }
+
+    #[test]
+    fn track_holds_between_motions_and_takes_over_mid_motion() {
+        let mut track = Track::new(key(0.0));
+        track.push(FootMotion::new(1.0, 2.0, key(0.0), key(1.0), Progress::EASE).lifted(0.1, (0.0, 1.0)));
+        assert_eq!(track.value(0.5), key(0.0));
+        let mid = track.value(1.5);
+        assert!((mid.control.position - Vec3::new(0.5, 0.1, 0.0)).length() < 1e-5);
+        assert!((track.value(3.0).control.position - Vec3::X).length() < 1e-5);
+        // A motion starting at 1.5 from the current value continues without a jump.
+        let from = track.value(1.5);
+        track.push(FootMotion::new(1.5, 2.5, from, key(-1.0), Progress::EASE));
+        assert!((track.value(1.5).control.position - mid.control.position).length() < 1e-6);
+        assert_eq!(track.busy_until(), 2.5);
+        assert_eq!(track.final_value().control.position, Vec3::NEG_X);
+    }
+
+    #[test]
+    fn orbit_turns_position_base_and_yaw() {
+        let m = FootMotion::new(0.0, 1.0, key(1.0), key(1.0), Progress::EASE)
+            .orbiting(Vec3::ZERO, std::f32::consts::FRAC_PI_2);
+        let end = m.last();
+        assert!((end.control.position - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-5);
+        assert!((end.base - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-5);
+        assert!((end.control.yaw - std::f32::consts::FRAC_PI_2).abs() < 1e-6);
+    }
+
+    #[test]
+    fn jump_is_zero_outside_and_scalars_ease() {
+        let mut hops = Track::new((0.0, 0.0));
+        hops.push(JumpMotion { start: 1.0, end: 2.0, height: 0.3, dip: 0.05 });
+        assert_eq!(hops.value(0.9), (0.0, 0.0));
+        assert!((hops.value(1.5).1 - 0.3).abs() < 1e-5);
+        assert_eq!(hops.value(2.0), (0.0, 0.0));
+        let s = ScalarMotion { start: 0.0, end: 2.0, from: 1.0, to: 3.0, path: Progress::EASE };
+        assert!((s.at(1.0) - 2.0).abs() < 1e-5);
+        assert_eq!(unit_time(5.0, 1.0, 1.0), 1.0);
+    }
+}
