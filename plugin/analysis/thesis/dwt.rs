@@ -26,10 +26,14 @@ pub fn approximations(signal: &[f32], levels: usize, out: &mut Vec<Vec<f32>>) {
         let target = &mut rest[0];
         target.clear();
         let n = input.len();
-        target.extend((0..n / 2).map(|i| {
-            let at = |k: usize| f64::from(input[(2 * i + k) % n]);
-            (D4[0] * at(0) + D4[1] * at(1) + D4[2] * at(2) + D4[3] * at(3)) as f32
-        }));
+        let tap = |a: f32, b: f32, c: f32, d: f32| {
+            (D4[0] * f64::from(a) + D4[1] * f64::from(b) + D4[2] * f64::from(c) + D4[3] * f64::from(d)) as f32
+        };
+        // All but the last output read inside the signal; the last wraps around (periodic extension).
+        target.extend(input.windows(4).step_by(2).map(|w| tap(w[0], w[1], w[2], w[3])));
+        if n >= 2 {
+            target.push(tap(input[n - 2], input[n - 1], input[0], input[1 % n]));
+        }
     }
 }
 

@@ -220,17 +220,24 @@ impl WindowAnalyser {
 }
 
 /// Rectify, one-pole low-pass and downsample one approximation level, upsampled
-/// by `2^level` on the fly (each coefficient held `2^level` samples).
+/// by `2^level` (each coefficient held `2^level` samples). Over a run of `L`
+/// equal inputs `x` the filter's recursion has the closed form
+/// `y ← x + (y − x) · α^L`, so it steps whole runs instead of samples.
 fn band_envelope(coefficients: &[f32], level: usize, out: &mut [f32]) {
+    let hold = 1usize << level;
+    let alpha_hold = ALPHA.powi(hold as i32);
     let mut y = 0.0f32;
     let mut k = 0;
-    for n in 0..WINDOW {
-        let x = coefficients[n >> level].abs();
-        y = (1.0 - ALPHA) * x + ALPHA * y;
-        if n % DOWNSAMPLE == 0 {
-            out[k] = y;
+    for (j, c) in coefficients.iter().enumerate() {
+        let x = c.abs();
+        let start = j * hold;
+        // Output samples n = 16·k inside this run, each after the run's first n − start + 1 samples.
+        while k < out.len() && k * DOWNSAMPLE < start + hold {
+            let steps = (k * DOWNSAMPLE - start + 1) as i32;
+            out[k] = x + (y - x) * ALPHA.powi(steps);
             k += 1;
         }
+        y = x + (y - x) * alpha_hold;
     }
 }
 
@@ -251,6 +258,23 @@ fn normalise(band: &mut [f32]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn run_stepping_equals_the_sample_by_sample_filter() {
+        let mut noise = crate::synth::Noise::new(2);
+        for level in 1..=LEVELS {
+            let coefficients: Vec<f32> = (0..WINDOW >> level).map(|_| noise.next_f32()).collect();
+            let mut fast = vec![0.0; ENVELOPE];
+            band_envelope(&coefficients, level, &mut fast);
+            let mut y = 0.0f32;
+            for n in 0..WINDOW {
+                y = (1.0 - ALPHA) * coefficients[n >> level].abs() + ALPHA * y;
+                if n % DOWNSAMPLE == 0 {
+                    assert!((fast[n / DOWNSAMPLE] - y).abs() < 1e-4, "level {level} n {n}");
+                }
+            }
+        }
+    }
 
     /// Clicks every `period` seconds: 10 ms noise bursts.
     fn clicks(period: f64, seconds: f64) -> Vec<f32> {
