@@ -205,3 +205,21 @@ fn resolved_plans_round_trip_through_ron() {
     let back: GroovePlan = ron::from_str(&ron::ser::to_string(&g).expect("serialises")).expect("reads back");
     assert_eq!(back, g);
 }
+
+#[test]
+fn the_demo_troupe_resolves_and_the_lead_keeps_time_with_the_line() {
+    let path = format!("{}/assets/troupes/reel.troupe", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).expect("demo troupe");
+    let r = resolve_troupe(&path, &text, &FsSource, &StyleRegistry::builtin(), ResolveOptions::default());
+    no_diagnostics(&r);
+    let c = &r.value.characters;
+    assert_eq!(c.len(), 4);
+    assert_eq!(c[1].dance, c[2].dance, "the line shares one dance");
+    assert_eq!((c[2].dynamics, c[3].offset_beats), (false, 2.0));
+    // 120 BPM: START 505 (21 s) is beat 42, after the first segment's 32.5 beats.
+    let spans = |i: usize| spans(&c[i].dance);
+    let report = sync_report(&[spans(0), spans(1)]);
+    assert!(report.rows.iter().all(|r| r.in_sync), "{report:?}");
+    assert_eq!(c[0].dance.segments[0].length, 32.5);
+    assert_eq!(c[0].dance.segments[1].length, 28.0);
+}

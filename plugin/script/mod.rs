@@ -18,6 +18,7 @@ mod parse_groove;
 mod parse_troupe;
 mod parser;
 mod plan;
+mod report;
 mod resolve_dance;
 mod resolve_groove;
 mod resolve_troupe;
@@ -45,6 +46,7 @@ pub use parse_troupe::parse_troupe;
 pub use plan::{
     CharacterPlan, DancePlan, PartRef, PlannedMove, Segment, SourceLocation, TroupePlan, TurnDirection, TurnSpec,
 };
+pub use report::{Timebase, dance_lines, dance_report, groove_report, troupe_report};
 pub use resolve_dance::{DanceResolver, MAX_SUB_MOVEMENTS, REST_BEATS, ResolveOptions, UserRoutine};
 pub use resolve_groove::resolve_groove;
 pub use resolve_troupe::{BODY_KEYS, DEFAULT_STYLE, SETTING_KEYS, resolve_troupe};

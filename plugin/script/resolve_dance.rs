@@ -136,7 +136,9 @@ impl<'a> DanceResolver<'a> {
                     this.diagnostics.push(Diagnostic::at(Severity::Warning, at, "START with no movements after it"));
                 }
                 let block = this.sequence(&src, &stmts, false);
-                segments.push(Segment { start_frame: frame, moves: sorted(block.moves), length: block.length, origin });
+                // A sub-movement longer than its main movement may end after the last main slot.
+                let length = block.moves.iter().map(|m| m.slot_end).fold(block.length, f64::max);
+                segments.push(Segment { start_frame: frame, moves: sorted(block.moves), length, origin });
             };
         for item in &ast.items {
             match item {
@@ -155,7 +157,8 @@ impl<'a> DanceResolver<'a> {
         DancePlan { file: file.to_string(), segments }
     }
 
-    /// Expands a list of statements one after the other into a block.
+    /// Expands a list of statements one after the other into a block. Its length is the time
+    /// the main movements take (sub-movements take none of their own).
     fn sequence(&mut self, src: &SourceFile, stmts: &[&MoveStmt], builtin: bool) -> Block {
         let mut out = Block::default();
         // Start times and first-move indices of each performance of the last main movement.
@@ -213,8 +216,6 @@ impl<'a> DanceResolver<'a> {
                 sub_run(&mut out.moves, &perf, &after, repeats, start, main, &at);
             }
         }
-        let last_slot = out.moves.iter().map(|m| m.slot_end).fold(out.length, f64::max);
-        out.length = last_slot;
         out
     }
 

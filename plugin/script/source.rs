@@ -55,10 +55,28 @@ impl SourceProvider for MemorySource {
 
 /// The paths a `NAME` written in `referrer` may mean, in the order they are tried: `NAME.dance`,
 /// `NAME.txt` (the thesis's convention) and `NAME` as written, each in the referrer's folder.
+/// Paths use `/` and have `dir/..` pairs folded (`troupes/../dances/x` → `dances/x`).
 pub fn sibling_candidates(referrer: &str, name: &str) -> [String; 3] {
     let dir = Path::new(referrer).parent().unwrap_or(Path::new(""));
-    let join = |file: String| dir.join(file).to_string_lossy().replace('\\', "/");
+    let join = |file: String| fold_parents(&dir.join(file).to_string_lossy().replace('\\', "/"));
     [join(format!("{name}.dance")), join(format!("{name}.txt")), join(name.to_string())]
+}
+
+/// Folds `a/..` and drops `.` components, lexically (no file system access).
+fn fold_parents(path: &str) -> String {
+    let mut parts: Vec<&str> = Vec::new();
+    for part in path.split('/') {
+        match part {
+            "." => {}
+            // Above the root is the root.
+            ".." if parts == [""] => {}
+            ".." if parts.last().is_some_and(|p| !p.is_empty() && *p != "..") => {
+                parts.pop();
+            }
+            _ => parts.push(part),
+        }
+    }
+    parts.join("/")
 }
 
 /// Reads the first candidate that exists: its path and text.
@@ -76,6 +94,9 @@ mod tests {
             sibling_candidates("shows/reel.troupe", "left"),
             ["shows/left.dance".to_string(), "shows/left.txt".to_string(), "shows/left".to_string()]
         );
+        assert_eq!(sibling_candidates("a/troupes/r.troupe", "../dances/x")[0], "a/dances/x.dance");
+        assert_eq!(sibling_candidates("/abs/r.troupe", "./../../x")[2], "/x");
+        assert_eq!(sibling_candidates("r.troupe", "../x")[1], "../x.txt");
         let mem = MemorySource::new().with("a/x.txt", "HOP;").with("a/x", "WAIT;");
         assert_eq!(read_sibling(&mem, "a/m.troupe", "x").map(|(p, _)| p).as_deref(), Some("a/x.txt"));
         assert_eq!(read_sibling(&mem, "m.troupe", "x"), None);

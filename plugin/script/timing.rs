@@ -80,7 +80,7 @@ pub fn line_spans(plan: &DancePlan, placed: &[PlacedSegment]) -> Vec<LineSpan> {
             }
         }
     }
-    spans.sort_by(|a, b| a.line.cmp(&b.line));
+    spans.sort_by_key(|s| s.line);
     spans
 }
 

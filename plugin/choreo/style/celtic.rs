@@ -40,7 +40,12 @@ pub(super) fn catalog() -> StyleCatalog {
     let primitives = vec![
         prim("CLICKHEELSIN", None, false, "feet line up side by side, rise onto the balls and click the heels"),
         prim("CLICKHEELSOUT", None, false, "after a heel click, turn the feet apart again"),
-        prim("CROSS", Required, false, "sidestep: the leg steps to the side of the front leg; the torso goes half as far"),
+        prim(
+            "CROSS",
+            Required,
+            false,
+            "sidestep: the leg steps to the side of the front leg; the torso goes half as far",
+        ),
         prim("CUTBEND", Required, false, "bend the leg so its foot is in front of the other knee, knee out"),
         prim("DROPLEG", Required, false, "lower a leg stretched out in front straight to the ground"),
         prim("DROPLEGBEHIND", Required, true, "lower a leg stretched out in front to the ground behind the other leg"),
@@ -62,9 +67,21 @@ pub(super) fn catalog() -> StyleCatalog {
         prim("TAPOUT", Required, false, "tap the foot forward along the ground in a convex arc"),
         prim("TAPBACK", Required, true, "tap the foot back behind the other leg in a convex arc"),
         prim("WAIT", None, false, "stand still"),
-        internal("RESTOREFEET", None, "ClickZigZag's last half beat: feet back from side by side to the Celtic position"),
-        internal("TURNLIFT", Foot(Back), "Turn, first half beat: lift the back leg, front foot onto its ball, torso leads"),
-        internal("TURNPIVOT", Foot(Front), "Turn, second half beat: rotate the body N x 90 degrees around the front foot"),
+        internal(
+            "RESTOREFEET",
+            None,
+            "ClickZigZag's last half beat: feet back from side by side to the Celtic position",
+        ),
+        internal(
+            "TURNLIFT",
+            Foot(Back),
+            "Turn, first half beat: lift the back leg, front foot onto its ball, torso leads",
+        ),
+        internal(
+            "TURNPIVOT",
+            Foot(Front),
+            "Turn, second half beat: rotate the body N x 90 degrees around the front foot",
+        ),
         internal("TURNLOWER", Foot(Back), "Turn, last half beat: torso back, front heel down, lower the back leg"),
     ];
     let routines = vec![
@@ -100,7 +117,11 @@ pub(super) fn catalog() -> StyleCatalog {
             "TAPOUT: Front; TAPBACK: Front; (^^SHORTHOP); STAMPDOWN: Back;",
             "tap out, tap back behind while hopping, stamp down: the feet swap, 1.5 beats",
         ),
-        routine("SIDESTEP", "CROSS: Front; CROSS: Back;", "the front leg steps to its side and the back leg follows, 1 beat"),
+        routine(
+            "SIDESTEP",
+            "CROSS: Front; CROSS: Back;",
+            "the front leg steps to its side and the back leg follows, 1 beat",
+        ),
         routine("SLIDINGSTEP", "LONGSTEP: Front; SLIDEBEHINDSTEP: Back;", "a long diagonal step and slide, 1 beat"),
         Routine {
             turn: true,

@@ -160,9 +160,7 @@ impl StyleCatalog {
 
     /// A primitive or routine with this name or alias (case-insensitive).
     pub fn lookup(&self, name: &str) -> Option<CatalogEntry<'_>> {
-        self.primitive(name)
-            .map(CatalogEntry::Primitive)
-            .or_else(|| self.routine(name).map(CatalogEntry::Routine))
+        self.primitive(name).map(CatalogEntry::Primitive).or_else(|| self.routine(name).map(CatalogEntry::Routine))
     }
 
     /// Every name a script may write (canonical names and aliases, internal primitives left out).
