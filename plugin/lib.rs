@@ -6,12 +6,14 @@
 //!
 //! The pure pipeline (no bevy types) is in [`audio`], [`analysis`], [`script`],
 //! [`choreo`], [`motion`] and [`synth`]; the ECS side is [`MusicDancePlugin`]
-//! and the [`song`] module.
+//! with the [`song`], [`dance`] and [`character`] modules.
 
 pub mod analysis;
 pub mod audio;
+pub mod character;
 pub mod choreo;
 pub mod clock;
+pub mod dance;
 pub mod motion;
 mod plugin;
 pub mod script;
@@ -23,6 +25,12 @@ pub use plugin::{MusicDancePlugin, MusicDanceSettings, MusicDanceSystems};
 /// Everything a game needs to get started.
 pub mod prelude {
     pub use crate::analysis::BeatMap;
+    pub use crate::character::CustomCharacter;
+    pub use crate::choreo::FootState;
+    pub use crate::dance::{
+        BeatMessage, Choreography, DanceScript, DanceSource, DanceStyles, Dancer, DancerControls, DancerPose,
+        DynamicsMessage, MoveEnded, MoveStart, MoveStarted, Troupe,
+    };
     pub use crate::song::{
         AudioOutputMode, BeatSource, Song, SongClock, SongFinished, SongPlayback, SongPlayer, SongState,
     };

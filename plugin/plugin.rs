@@ -1,8 +1,14 @@
 //! [`MusicDancePlugin`]: its settings and the order its systems run in.
 
 use bevy::prelude::*;
+use bevy::transform::TransformSystems;
 
 use crate::analysis::BeatMap;
+use crate::character::{self, RigCache};
+use crate::dance::{
+    self, BeatMessage, DanceScript, DanceScriptLoader, DanceStyles, DynamicsMessage, MoveEnded, MoveStarted,
+    TimelineCache, Troupe, TroupeLoader,
+};
 use crate::song::{self, AudioOutput, AudioOutputMode, BeatMapLoader, Song, SongFinished, SongLoader};
 
 /// Adds music-driven dance to an app.
@@ -24,16 +30,24 @@ pub struct MusicDancePlugin {
     pub start_frame_rate: f64,
     /// Which audio output to open.
     pub audio_output: AudioOutputMode,
+    /// Give every [`Dancer`](crate::dance::Dancer) without a
+    /// [`CustomCharacter`](crate::character::CustomCharacter) the built-in skeleton.
+    pub spawn_builtin_character: bool,
 }
 
 impl Default for MusicDancePlugin {
     fn default() -> Self {
-        Self { latency: 0.0, start_frame_rate: 24.0, audio_output: AudioOutputMode::Auto }
+        Self {
+            latency: 0.0,
+            start_frame_rate: 24.0,
+            audio_output: AudioOutputMode::Auto,
+            spawn_builtin_character: true,
+        }
     }
 }
 
-/// The plugin's settings, as a resource the systems read (change it at run time
-/// to recalibrate latency).
+/// The plugin's settings, as a resource the systems read (change `latency` at
+/// run time to recalibrate).
 #[derive(Resource, Clone, Debug)]
 pub struct MusicDanceSettings {
     pub latency: f64,
@@ -42,30 +56,72 @@ pub struct MusicDanceSettings {
 
 /// The plugin's system sets, in the order they run each frame:
 ///
-/// 1. [`MusicDanceSystems::Clock`] (in `PreUpdate`): advance the silent output,
-///    start loaded songs, apply pause/seek requests, update every [`SongClock`](crate::song::SongClock).
+/// 1. [`MusicDanceSystems::Clock`] (`PreUpdate`): advance the silent output,
+///    start loaded songs, apply pause/seek requests, update every
+///    [`SongClock`](crate::song::SongClock).
+/// 2. [`MusicDanceSystems::Beats`] (`PreUpdate`): [`BeatMessage`]s and
+///    [`DynamicsMessage`]s for what the clocks passed.
+/// 3. [`MusicDanceSystems::Choreography`] (`PostUpdate`): compile or swap
+///    timelines, sample every dancer's controls at its song's time, send
+///    [`MoveStarted`]/[`MoveEnded`] and trigger [`MoveStart`](crate::dance::MoveStart).
+/// 4. [`MusicDanceSystems::Pose`] (`PostUpdate`): solve skeletons (two-bone IK)
+///    and write joint `Transform`s, before `TransformSystems::Propagate`.
 ///
-/// Game systems in `Update` therefore see this frame's song time.
+/// Game systems in `Update` see this frame's song time and beat messages, and
+/// what they change about dancers shows in the same frame's poses.
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum MusicDanceSystems {
     Clock,
+    Beats,
+    Choreography,
+    Pose,
 }
 
 impl Plugin for MusicDancePlugin {
     fn build(&self, app: &mut App) {
         app.insert_resource(MusicDanceSettings { latency: self.latency, start_frame_rate: self.start_frame_rate })
             .insert_resource(AudioOutput::open(self.audio_output))
+            .init_resource::<DanceStyles>()
+            .init_resource::<TimelineCache>()
+            .init_resource::<RigCache>()
             .init_asset::<Song>()
             .init_asset_loader::<SongLoader>()
             .init_asset::<BeatMap>()
             .init_asset_loader::<BeatMapLoader>()
+            .init_asset::<Troupe>()
+            .init_asset_loader::<TroupeLoader>()
+            .init_asset::<DanceScript>()
+            .init_asset_loader::<DanceScriptLoader>()
             .add_message::<SongFinished>()
-            .configure_sets(PreUpdate, MusicDanceSystems::Clock)
+            .add_message::<BeatMessage>()
+            .add_message::<DynamicsMessage>()
+            .add_message::<MoveStarted>()
+            .add_message::<MoveEnded>()
+            .configure_sets(PreUpdate, (MusicDanceSystems::Clock, MusicDanceSystems::Beats).chain())
+            .configure_sets(
+                PostUpdate,
+                (MusicDanceSystems::Choreography, MusicDanceSystems::Pose).chain().before(TransformSystems::Propagate),
+            )
             .add_systems(
                 PreUpdate,
-                (song::systems::advance_silent_output, song::systems::start_songs, song::systems::update_clocks)
-                    .chain()
-                    .in_set(MusicDanceSystems::Clock),
+                (
+                    (song::systems::advance_silent_output, song::systems::start_songs, song::systems::update_clocks)
+                        .chain()
+                        .in_set(MusicDanceSystems::Clock),
+                    dance::send_beat_messages.in_set(MusicDanceSystems::Beats),
+                ),
+            )
+            .add_systems(
+                PostUpdate,
+                (
+                    (dance::forget_changed_scripts, dance::assign_timelines, dance::advance_dancers)
+                        .chain()
+                        .in_set(MusicDanceSystems::Choreography),
+                    (dance::solve_poses, dance::write_joint_transforms).chain().in_set(MusicDanceSystems::Pose),
+                ),
             );
+        if self.spawn_builtin_character {
+            app.add_systems(PostUpdate, character::spawn_builtin_characters.before(MusicDanceSystems::Choreography));
+        }
     }
 }

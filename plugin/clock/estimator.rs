@@ -54,18 +54,20 @@ impl ClockEstimator {
     /// while the sound is paused or stopped: the clock then holds the raw position.
     pub fn update(&mut self, raw: f64, now: f64, rate: f64, playing: bool) -> f64 {
         let raw = if raw.is_finite() { raw } else { self.last_raw };
+        if let Some(deadline) = self.seek_pending_until {
+            let speed = if playing { rate } else { 0.0 };
+            let expected = self.anchor.map_or(raw, |(pos, at)| pos + (now - at) * speed);
+            if now < deadline && (raw - expected).abs() > self.snap_threshold {
+                // The audio thread has not applied the seek yet: keep to the requested position.
+                self.last_raw = raw;
+                return if playing { self.advance(expected, now, rate) } else { self.estimate };
+            }
+            self.seek_pending_until = None;
+        }
         if !playing {
             self.hold(raw, now);
             self.last_raw = raw;
             return self.estimate;
-        }
-        if let Some(deadline) = self.seek_pending_until {
-            let expected = self.anchor.map_or(raw, |(pos, at)| pos + (now - at) * rate);
-            if now < deadline && (raw - expected).abs() > self.snap_threshold {
-                self.last_raw = raw;
-                return self.advance(expected, now, rate);
-            }
-            self.seek_pending_until = None;
         }
         let Some((anchor_pos, anchor_at)) = self.anchor.filter(|_| raw == self.last_raw) else {
             // A new callback's position (or the first observation): re-anchor.
@@ -153,6 +155,9 @@ mod tests {
         // The audio catches up; a backwards raw jump far away also snaps.
         assert!((clock.update(30.03, 1.05, 1.0, true) - 30.03).abs() < 0.02);
         assert_eq!(clock.update(5.0, 1.1, 1.0, true), 5.0);
+        // A seek while paused holds the new position, not the stale paused one.
+        clock.snap(12.0, 1.2);
+        assert_eq!(clock.update(5.0, 1.3, 1.0, false), 12.0);
         // Pause: holds whatever the real time does.
         assert_eq!(clock.update(5.2, 2.0, 1.0, false), 5.2);
         assert_eq!(clock.update(5.2, 9.0, 1.0, false), 5.2);

@@ -43,6 +43,7 @@ pub enum BeatSource {
     /// A beat map asset (a `.beats.ron` file, or one the game built).
     Map(Handle<BeatMap>),
     /// Known tempo (authored or procedural music): a constant grid, no analysis.
+    /// It becomes a [`BeatSource::Map`] of that grid when the song starts.
     Tempo { bpm: f64, first_beat: f64, beats_per_bar: u8 },
 }
 

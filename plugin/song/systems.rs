@@ -35,9 +35,10 @@ pub(crate) fn start_songs(
     mut output: ResMut<AudioOutput>,
     songs: Res<Assets<Song>>,
     assets: Res<AssetServer>,
-    mut players: Query<(Entity, &SongPlayer, &mut SongClock), Without<SongSound>>,
+    mut beat_maps: ResMut<Assets<BeatMap>>,
+    mut players: Query<(Entity, &mut SongPlayer, &mut SongClock), Without<SongSound>>,
 ) {
-    for (entity, player, mut clock) in &mut players {
+    for (entity, mut player, mut clock) in &mut players {
         if clock.state != SongState::Loading {
             continue;
         }
@@ -48,6 +49,11 @@ pub(crate) fn start_songs(
             }
             continue;
         };
+        if let BeatSource::Tempo { bpm, first_beat, beats_per_bar } = player.beats {
+            // A known tempo is a constant grid: from here on it is like any other beat map.
+            let grid = BeatMap::constant_tempo(bpm, song.duration(), first_beat, beats_per_bar);
+            player.beats = BeatSource::Map(beat_maps.add(grid));
+        }
         match output.play(song.sound.clone()) {
             Ok(handle) => {
                 clock.duration = song.duration();
@@ -89,7 +95,7 @@ pub(crate) fn update_clocks(
         clock.beats = match &player.beats {
             BeatSource::None => None,
             BeatSource::Map(handle) => beat_maps.get(handle).map(|map| map.beat_at(clock.seconds)),
-            BeatSource::Tempo { bpm, first_beat, .. } => Some((clock.seconds - first_beat) * bpm / 60.0),
+            BeatSource::Tempo { .. } => None,
         };
         let state = if playback_state == PlaybackState::Stopped {
             SongState::Finished

@@ -3,4 +3,5 @@
 //! a manual clock. One test binary, since each binary links bevy.
 
 mod clock;
+mod dancers;
 mod support;

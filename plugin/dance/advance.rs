@@ -1,0 +1,86 @@
+//! Moving every dancer to the song's current time: sample its timeline into its
+//! controls, update its foot state, and report moves that started or ended.
+
+use bevy::prelude::*;
+
+use super::{Choreography, Dancer, DancerControls, MoveEnded, MoveRef, MoveStart, MoveStarted};
+use crate::choreo::{FootState, Timeline};
+use crate::song::{SongClock, SongPlayer};
+
+/// A frame never advances the song more than this (Bevy clamps frame time to 250 ms);
+/// a bigger step is a seek, whose skipped moves are not reported.
+const SEEK_STEP: f64 = 0.3;
+
+/// Samples each dancer's timeline at its song's time. Allocates nothing per frame.
+pub(crate) fn advance_dancers(
+    mut commands: Commands,
+    songs: Query<&SongClock, With<SongPlayer>>,
+    mut dancers: Query<(Entity, &Dancer, &mut Choreography, &mut DancerControls, &mut FootState)>,
+    mut started: MessageWriter<MoveStarted>,
+    mut ended: MessageWriter<MoveEnded>,
+) {
+    let first_song = songs.iter().next();
+    for (entity, dancer, mut choreography, mut controls, mut feet) in &mut dancers {
+        let clock = match dancer.song {
+            Some(song) => songs.get(song).ok(),
+            None => first_song,
+        };
+        let Some(clock) = clock else { continue };
+        let (time, previous) = (clock.seconds(), clock.previous_seconds());
+        let choreography = &mut *choreography;
+        take_pending_at_boundary(choreography, time);
+        let Some(timeline) = choreography.timeline.clone() else { continue };
+        if choreography.fresh || time < previous || time - previous > SEEK_STEP {
+            // A new dance, or a seek: start counting from here without reporting the past.
+            let baseline = if choreography.fresh && time >= previous { previous } else { time };
+            set_baseline(choreography, &timeline, baseline);
+        }
+        let current = timeline.move_index_at(time);
+        let first_new = choreography.current.map_or(0, |i| i + 1);
+        if let Some(last) = current {
+            for index in first_new..=last {
+                let dance_move = MoveRef { timeline: timeline.clone(), index };
+                started.write(MoveStarted { dancer: entity, dance_move: dance_move.clone() });
+                commands.trigger(MoveStart { entity, dance_move });
+            }
+        }
+        choreography.current = current;
+        // Moves end in timeline order once their end time has passed.
+        while let Some(m) = timeline.moves.get(choreography.next_to_end) {
+            if m.end > time || current.is_none_or(|c| choreography.next_to_end > c) {
+                break;
+            }
+            let dance_move = MoveRef { timeline: timeline.clone(), index: choreography.next_to_end };
+            ended.write(MoveEnded { dancer: entity, dance_move });
+            choreography.next_to_end += 1;
+        }
+        timeline.sample_into(time, &mut controls.0);
+        *feet = *timeline.foot_state_at(time);
+        choreography.time = time;
+    }
+}
+
+fn set_baseline(choreography: &mut Choreography, timeline: &Timeline, time: f64) {
+    choreography.current = timeline.move_index_at(time);
+    choreography.next_to_end = timeline.moves.partition_point(|m| m.start <= time && m.end <= time);
+    choreography.fresh = false;
+}
+
+/// A recompiled dance (hot reload) replaces the old one once the current move is over,
+/// so no move is cut in the middle.
+fn take_pending_at_boundary(choreography: &mut Choreography, time: f64) {
+    let Some(pending) = choreography.pending.clone() else { return };
+    let at_boundary = match (&choreography.timeline, choreography.current) {
+        (Some(timeline), Some(index)) => {
+            let m = &timeline.moves[index];
+            time >= m.end.max(m.slot_end) || time < m.start
+        }
+        _ => true,
+    };
+    if at_boundary {
+        choreography.timeline = Some(pending);
+        choreography.pending = None;
+        // Moves of the new dance that started before now are not reported.
+        choreography.fresh = true;
+    }
+}

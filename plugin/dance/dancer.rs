@@ -1,0 +1,138 @@
+//! The dancer entity: which script it dances, to which song, and the state the
+//! systems keep for it.
+
+use std::sync::Arc;
+
+use bevy::ecs::component::{Component, Mutable, StorageType};
+use bevy::prelude::*;
+
+use super::{DanceScript, Troupe};
+use crate::choreo::{FootState, TimedMove, Timeline};
+use crate::motion::{Controls, Pose};
+
+/// Makes an entity dance. Its `Transform` places the dancer on the stage; the
+/// choreography moves it from there.
+///
+/// ```no_run
+/// # use bevy::prelude::*;
+/// # use bevy_music_dance::prelude::*;
+/// fn spawn(mut commands: Commands, assets: Res<AssetServer>) {
+///     let troupe = assets.load("troupes/reel.troupe");
+///     commands.spawn((Dancer::character(troupe, 1), Transform::from_xyz(-1.0, 0.0, 0.0)));
+/// }
+/// ```
+#[derive(Component, Clone, Debug)]
+#[require(Choreography, DancerControls, DancerPose, Transform)]
+pub struct Dancer {
+    pub script: DanceSource,
+    /// Start this many beats later than the script says (a canon).
+    pub offset_beats: f64,
+    /// Overrides the script's `DYNAMICS: on|off`.
+    pub dynamics: Option<bool>,
+    /// The song entity to follow; `None` follows the first [`SongPlayer`](crate::song::SongPlayer).
+    pub song: Option<Entity>,
+    /// Leg length in metres: every distance of the dance scales with it.
+    pub leg_length: f32,
+}
+
+/// Which script a dancer performs.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DanceSource {
+    /// Character `character` of a master script.
+    Troupe { troupe: Handle<Troupe>, character: u32 },
+    /// A sequence script on its own.
+    Dance(Handle<DanceScript>),
+}
+
+impl Dancer {
+    fn new(script: DanceSource) -> Self {
+        Self { script, offset_beats: 0.0, dynamics: None, song: None, leg_length: crate::motion::DEFAULT_LEG_LENGTH }
+    }
+
+    /// Character `character` (the number after `CHARACTER`) of a troupe.
+    pub fn character(troupe: Handle<Troupe>, character: u32) -> Self {
+        Self::new(DanceSource::Troupe { troupe, character })
+    }
+
+    /// A `.dance` script on its own.
+    pub fn dance(script: Handle<DanceScript>) -> Self {
+        Self::new(DanceSource::Dance(script))
+    }
+
+    pub fn with_offset_beats(mut self, beats: f64) -> Self {
+        self.offset_beats = beats;
+        self
+    }
+
+    pub fn with_song(mut self, song: Entity) -> Self {
+        self.song = Some(song);
+        self
+    }
+
+    pub fn with_dynamics(mut self, on: bool) -> Self {
+        self.dynamics = Some(on);
+        self
+    }
+
+    pub fn with_leg_length(mut self, metres: f32) -> Self {
+        self.leg_length = metres;
+        self
+    }
+}
+
+/// The compiled dance a dancer follows and where it is in it.
+#[derive(Component, Clone, Debug, Default)]
+pub struct Choreography {
+    pub(crate) timeline: Option<Arc<Timeline>>,
+    /// A newer compile (after a script or beat map changed), taken at the next move boundary.
+    pub(crate) pending: Option<Arc<Timeline>>,
+    pub(crate) key: Option<super::timelines::TimelineKey>,
+    /// Index of the latest move that has started.
+    pub(crate) current: Option<usize>,
+    /// Index of the first started move whose end has not been reported.
+    pub(crate) next_to_end: usize,
+    /// The timeline was just (re)assigned: moves before the current frame are not reported.
+    pub(crate) fresh: bool,
+    /// Song time of the last update.
+    pub(crate) time: f64,
+}
+
+impl Choreography {
+    /// The timeline being danced (none until the script and the beat map are ready).
+    pub fn timeline(&self) -> Option<&Arc<Timeline>> {
+        self.timeline.as_ref()
+    }
+
+    /// The latest move that has started.
+    pub fn current_move(&self) -> Option<&TimedMove> {
+        Some(&self.timeline.as_ref()?.moves[self.current?])
+    }
+
+    /// The song time the dancer was last posed at, seconds.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+}
+
+/// Every rig control of the dancer at the current song time (the thesis's
+/// `LeftLegCtrl`, `upperBodyGroup`, … as sampled from the timeline), in the
+/// dancer's own space.
+#[derive(Component, Clone, Debug, Default)]
+pub struct DancerControls(pub Controls);
+
+/// The built-in skeleton's joints solved from [`DancerControls`] (IK included).
+#[derive(Component, Clone, Debug)]
+pub struct DancerPose(pub Pose);
+
+impl Default for DancerPose {
+    fn default() -> Self {
+        Self(Pose { local: Vec::new(), world: Vec::new() })
+    }
+}
+
+/// `FootState` is a plain type of the pure choreography layer; on a dancer it is
+/// the foot state at the current song time (inserted with the dancer's first timeline).
+impl Component for FootState {
+    const STORAGE_TYPE: StorageType = StorageType::Table;
+    type Mutability = Mutable;
+}

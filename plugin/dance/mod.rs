@@ -1,0 +1,23 @@
+//! Dancers in the ECS: script assets, the dancer entity, shared timelines, and
+//! the systems that advance, pose and report every dancer each frame.
+
+mod advance;
+mod beats;
+mod dancer;
+mod messages;
+mod pose;
+mod script_assets;
+mod styles;
+mod timelines;
+
+pub(crate) use advance::advance_dancers;
+pub use beats::ReportedLevel;
+pub(crate) use beats::send_beat_messages;
+pub use dancer::{Choreography, DanceSource, Dancer, DancerControls, DancerPose};
+pub use messages::{BeatMessage, DynamicsMessage, MoveEnded, MoveRef, MoveStart, MoveStarted};
+pub use pose::DancerRig;
+pub(crate) use pose::{solve_poses, write_joint_transforms};
+pub use script_assets::{DanceScript, DanceScriptLoader, ScriptLoadError, Troupe, TroupeLoader};
+pub use styles::DanceStyles;
+pub use timelines::{TimelineCache, TimelineKey};
+pub(crate) use timelines::{assign_timelines, forget_changed_scripts};

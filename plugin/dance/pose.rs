@@ -1,0 +1,39 @@
+//! Solving each dancer's skeleton from its controls (two-bone IK for legs and
+//! arms) and writing the joints' transforms.
+
+use std::sync::Arc;
+
+use bevy::prelude::*;
+
+use super::{DancerControls, DancerPose};
+use crate::motion::{JointTransform, Rig};
+
+/// The joint entities of a dancer's skeleton, by [`JointId::index`](crate::motion::JointId::index).
+#[derive(Component, Clone, Debug)]
+pub struct DancerRig {
+    pub rig: Arc<Rig>,
+    pub joints: Vec<Entity>,
+}
+
+/// Solves every dancer with a rig. Allocates nothing once poses are sized.
+pub(crate) fn solve_poses(mut dancers: Query<(&DancerRig, &DancerControls, &mut DancerPose)>) {
+    dancers.par_iter_mut().for_each(|(rig, controls, mut pose)| {
+        rig.rig.solve_into(&controls.0, &mut pose.0);
+    });
+}
+
+/// Copies solved joints into the joint entities' `Transform`s (each joint in its parent's space).
+pub(crate) fn write_joint_transforms(dancers: Query<(&DancerRig, &DancerPose)>, mut joints: Query<&mut Transform>) {
+    for (rig, pose) in &dancers {
+        for (&entity, local) in rig.joints.iter().zip(&pose.0.local) {
+            if let Ok(mut transform) = joints.get_mut(entity) {
+                set_transform(&mut transform, local);
+            }
+        }
+    }
+}
+
+fn set_transform(transform: &mut Transform, joint: &JointTransform) {
+    transform.translation = Vec3::from_array(joint.translation.to_array());
+    transform.rotation = Quat::from_array(joint.rotation.to_array());
+}

@@ -1,0 +1,155 @@
+//! Choreography scripts as Bevy assets. A `.troupe` loads the `.dance` and
+//! routine files its MAPPING names through the asset server, so editing any of
+//! them reloads the troupe (hot reload, with the `file_watcher` feature). A
+//! script with errors fails to load with every located error rendered; on a
+//! reload that keeps the last good version playing.
+
+use std::sync::Arc;
+
+use bevy::asset::io::Reader;
+use bevy::asset::{AssetLoader, LoadContext};
+use bevy::prelude::*;
+
+use super::DanceStyles;
+use crate::choreo::style::StyleRegistry;
+use crate::script::{
+    DancePlan, MappingEntry, MemorySource, ResolveOptions, Resolved, TroupePlan, parse_troupe, resolve_dance,
+    resolve_troupe, sibling_candidates,
+};
+
+/// A resolved master script: every character with its resolved dance.
+#[derive(Asset, TypePath, Clone, Debug)]
+pub struct Troupe {
+    pub plan: TroupePlan,
+    /// Warnings, rendered with their source lines.
+    pub warnings: Vec<String>,
+}
+
+/// A resolved sequence script used on its own (no master script, no user routines).
+#[derive(Asset, TypePath, Clone, Debug)]
+pub struct DanceScript {
+    pub plan: DancePlan,
+    pub warnings: Vec<String>,
+}
+
+/// A script that did not resolve: every error, rendered with file, line, column and caret.
+#[derive(Debug, thiserror::Error)]
+pub enum ScriptLoadError {
+    #[error("cannot read script '{file}': {reason}")]
+    Read { file: String, reason: String },
+    #[error("{rendered}")]
+    Invalid { file: String, rendered: String },
+}
+
+/// Loads `.troupe` master scripts.
+#[derive(TypePath)]
+pub struct TroupeLoader {
+    styles: Arc<StyleRegistry>,
+}
+
+/// Loads `.dance` sequence scripts (and the thesis's `.txt` name for them is left to
+/// troupes, since `.txt` is too common an extension to claim).
+#[derive(TypePath)]
+pub struct DanceScriptLoader {
+    styles: Arc<StyleRegistry>,
+}
+
+impl FromWorld for TroupeLoader {
+    fn from_world(world: &mut World) -> Self {
+        Self { styles: world.resource::<DanceStyles>().styles.clone() }
+    }
+}
+
+impl FromWorld for DanceScriptLoader {
+    fn from_world(world: &mut World) -> Self {
+        Self { styles: world.resource::<DanceStyles>().styles.clone() }
+    }
+}
+
+async fn read_text(reader: &mut dyn Reader, file: &str) -> Result<String, ScriptLoadError> {
+    let mut bytes = Vec::new();
+    let read = |reason: String| ScriptLoadError::Read { file: file.to_owned(), reason };
+    reader.read_to_end(&mut bytes).await.map_err(|e| read(e.to_string()))?;
+    String::from_utf8(bytes).map_err(|e| read(format!("not UTF-8 text: {e}")))
+}
+
+/// Splits a resolution into its value and rendered warnings, or the rendered errors.
+fn accept<T>(file: &str, resolved: Resolved<T>) -> Result<(T, Vec<String>), ScriptLoadError> {
+    if resolved.has_errors() {
+        return Err(ScriptLoadError::Invalid { file: file.to_owned(), rendered: resolved.render_diagnostics() });
+    }
+    let warnings: Vec<String> = resolved
+        .diagnostics
+        .iter()
+        .map(|d| d.render(resolved.sources.get(&d.file).map_or("", String::as_str)))
+        .collect();
+    for warning in &warnings {
+        warn!("{warning}");
+    }
+    Ok((resolved.value, warnings))
+}
+
+impl AssetLoader for TroupeLoader {
+    type Asset = Troupe;
+    type Settings = ();
+    type Error = ScriptLoadError;
+
+    async fn load(
+        &self,
+        reader: &mut dyn Reader,
+        _: &(),
+        context: &mut LoadContext<'_>,
+    ) -> Result<Troupe, Self::Error> {
+        let file = context.path().path().to_string_lossy().replace('\\', "/");
+        let text = read_text(reader, &file).await?;
+        // Read every file the MAPPING may mean through the asset server, so each one is a
+        // dependency that reloads this troupe when it changes.
+        let (ast, _) = parse_troupe(&file, &text);
+        let mut files = MemorySource::new();
+        for entry in &ast.mappings {
+            let name = match entry {
+                MappingEntry::Character { file, .. } | MappingEntry::Routine { file, .. } => &file.value,
+            };
+            for candidate in sibling_candidates(&file, name) {
+                if let Ok(bytes) = context.read_asset_bytes(candidate.clone()).await {
+                    files = files.with(candidate, String::from_utf8_lossy(&bytes).into_owned());
+                    break;
+                }
+            }
+        }
+        let resolved = resolve_troupe(&file, &text, &files, &self.styles, ResolveOptions::default());
+        let (plan, warnings) = accept(&file, resolved)?;
+        Ok(Troupe { plan, warnings })
+    }
+
+    fn extensions(&self) -> &[&str] {
+        &["troupe"]
+    }
+}
+
+impl AssetLoader for DanceScriptLoader {
+    type Asset = DanceScript;
+    type Settings = ();
+    type Error = ScriptLoadError;
+
+    async fn load(
+        &self,
+        reader: &mut dyn Reader,
+        _: &(),
+        context: &mut LoadContext<'_>,
+    ) -> Result<DanceScript, Self::Error> {
+        let file = context.path().path().to_string_lossy().replace('\\', "/");
+        let text = read_text(reader, &file).await?;
+        let style = self
+            .styles
+            .get(crate::script::DEFAULT_STYLE)
+            .cloned()
+            .unwrap_or_else(crate::choreo::style::StyleCatalog::celtic);
+        let (plan, warnings) = accept(&file, resolve_dance(&file, &text, &style, ResolveOptions::default()))?;
+        Ok(DanceScript { plan, warnings })
+    }
+
+    fn extensions(&self) -> &[&str] {
+        &["dance"]
+    }
+}

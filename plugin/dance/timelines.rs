@@ -1,0 +1,141 @@
+//! Compiling dancers' timelines, shared: every dancer with the same script,
+//! character, song grid, offset and settings gets the same `Arc<Timeline>`, so
+//! a troupe of a thousand copies costs one compile and no per-dancer clones.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use bevy::prelude::*;
+
+use super::{Choreography, DanceScript, DanceSource, DanceStyles, Dancer, Troupe};
+use crate::analysis::BeatMap;
+use crate::choreo::{CompileSettings, Timeline, compile};
+use crate::plugin::MusicDanceSettings;
+use crate::song::{BeatSource, SongPlayer};
+
+/// What a timeline was compiled from.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct TimelineKey {
+    script: ScriptId,
+    beat_map: AssetId<BeatMap>,
+    /// `f64::to_bits` of the offset and of the leg length, so the key can hash.
+    offset_bits: u64,
+    leg_bits: u32,
+    dynamics: Option<bool>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum ScriptId {
+    Character(AssetId<Troupe>, u32),
+    Dance(AssetId<DanceScript>),
+}
+
+/// Compiled timelines by what they were compiled from.
+#[derive(Resource, Default)]
+pub struct TimelineCache {
+    timelines: HashMap<TimelineKey, Arc<Timeline>>,
+}
+
+impl TimelineCache {
+    /// How many distinct timelines are compiled.
+    pub fn len(&self) -> usize {
+        self.timelines.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.timelines.is_empty()
+    }
+}
+
+/// Drops compiled timelines of scripts that changed, so dancers pick up the new dance.
+pub(crate) fn forget_changed_scripts(
+    mut cache: ResMut<TimelineCache>,
+    mut troupes: MessageReader<AssetEvent<Troupe>>,
+    mut dances: MessageReader<AssetEvent<DanceScript>>,
+) {
+    for event in troupes.read() {
+        if let AssetEvent::Modified { id } | AssetEvent::Removed { id } = event {
+            cache.timelines.retain(|key, _| !matches!(key.script, ScriptId::Character(t, _) if t == *id));
+        }
+    }
+    for event in dances.read() {
+        if let AssetEvent::Modified { id } | AssetEvent::Removed { id } = event {
+            cache.timelines.retain(|key, _| key.script != ScriptId::Dance(*id));
+        }
+    }
+}
+
+/// Gives every dancer the timeline for its current key, compiling it once if needed.
+/// A dancer already dancing gets the new one as `pending` (taken at its next move boundary).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn assign_timelines(
+    mut commands: Commands,
+    mut cache: ResMut<TimelineCache>,
+    settings: Res<MusicDanceSettings>,
+    styles: Res<DanceStyles>,
+    troupes: Res<Assets<Troupe>>,
+    dances: Res<Assets<DanceScript>>,
+    beat_maps: Res<Assets<BeatMap>>,
+    songs: Query<(Entity, &SongPlayer)>,
+    mut dancers: Query<(Entity, &Dancer, &mut Choreography)>,
+) {
+    for (entity, dancer, mut choreography) in &mut dancers {
+        let song = match dancer.song {
+            Some(entity) => songs.get(entity).ok(),
+            None => songs.iter().next(),
+        };
+        let Some((_, player)) = song else { continue };
+        let BeatSource::Map(grid) = &player.beats else { continue };
+        let Some(beat_map) = beat_maps.get(grid) else { continue };
+        let (script, plan, script_dynamics) = match &dancer.script {
+            DanceSource::Troupe { troupe, character } => {
+                let Some(troupe_asset) = troupes.get(troupe) else { continue };
+                let Some(c) = troupe_asset.plan.characters.iter().find(|c| c.id == *character) else { continue };
+                (ScriptId::Character(troupe.id(), *character), &c.dance, (c.dynamics, c.offset_beats))
+            }
+            DanceSource::Dance(dance) => {
+                let Some(asset) = dances.get(dance) else { continue };
+                (ScriptId::Dance(dance.id()), &asset.plan, (true, 0.0))
+            }
+        };
+        let key = TimelineKey {
+            script,
+            beat_map: grid.id(),
+            offset_bits: dancer.offset_beats.to_bits(),
+            leg_bits: dancer.leg_length.to_bits(),
+            dynamics: dancer.dynamics,
+        };
+        let cached = cache.timelines.contains_key(&key);
+        if cached && choreography.key.as_ref() == Some(&key) {
+            continue;
+        }
+        let timeline = if let Some(timeline) = cache.timelines.get(&key) {
+            timeline.clone()
+        } else {
+            let compile_settings = CompileSettings {
+                fps: settings.start_frame_rate,
+                dynamics: dancer.dynamics.unwrap_or(script_dynamics.0),
+                leg_length: dancer.leg_length,
+                offset_beats: dancer.offset_beats + script_dynamics.1,
+                ..default()
+            };
+            let (timeline, warnings) = compile(plan, beat_map, &styles.primitives, &compile_settings);
+            for warning in &warnings {
+                let place =
+                    warning.origin.first().map(|o| format!("{}:{}:{}: ", o.file, o.line, o.column)).unwrap_or_default();
+                warn!("{place}{}", warning.message);
+            }
+            let timeline = Arc::new(timeline);
+            cache.timelines.insert(key.clone(), timeline.clone());
+            timeline
+        };
+        if choreography.timeline.is_none() {
+            commands.entity(entity).insert(timeline.initial);
+            choreography.timeline = Some(timeline);
+            choreography.fresh = true;
+        } else {
+            choreography.pending = Some(timeline);
+        }
+        choreography.key = Some(key);
+    }
+}

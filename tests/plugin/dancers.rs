@@ -1,0 +1,146 @@
+//! Dancers from a troupe, driven by the song clock.
+
+use bevy::prelude::*;
+use bevy_music_dance::analysis::{BeatMap, parse_beat_list};
+use bevy_music_dance::prelude::*;
+
+use crate::support::{app, wait_until};
+
+/// The bundled song with its true beats, and dancers for characters 1, 2 and 4 of
+/// the demo troupe (4 dances 2's dance two beats late); waits until all dance.
+fn troupe_scene(app: &mut App) -> (Entity, Vec<Entity>, BeatMap) {
+    let truth = parse_beat_list(include_str!("../../assets/music/reel.beats")).unwrap();
+    let map = BeatMap::from_listed_beats(&truth, 71.0);
+    let grid = app.world_mut().resource_mut::<Assets<BeatMap>>().add(map.clone());
+    let server = app.world().resource::<AssetServer>().clone();
+    let song =
+        app.world_mut().spawn(SongPlayer::new(server.load("music/reel.wav")).with_beats(BeatSource::Map(grid))).id();
+    let troupe: Handle<Troupe> = server.load("troupes/reel.troupe");
+    let dancers = [1, 2, 4]
+        .into_iter()
+        .enumerate()
+        .map(|(k, id)| {
+            let place = Transform::from_xyz(k as f32 * 1.5, 0.0, 0.0);
+            app.world_mut().spawn((Dancer::character(troupe.clone(), id), place)).id()
+        })
+        .collect::<Vec<_>>();
+    wait_until(app, |app| {
+        let all = dancers.iter().all(|&d| app.world().get::<Choreography>(d).unwrap().timeline().is_some());
+        all && song_clock(app, song).is_playing()
+    });
+    (song, dancers, map)
+}
+
+fn song_clock(app: &App, song: Entity) -> SongClock {
+    app.world().get::<SongClock>(song).unwrap().clone()
+}
+
+/// Each dancer's controls equal its timeline sampled at the song time (±1e-5).
+fn assert_controls_match_timeline(app: &App, song: Entity, dancers: &[Entity]) {
+    let t = song_clock(app, song).seconds();
+    for &dancer in dancers {
+        let timeline = app.world().get::<Choreography>(dancer).unwrap().timeline().unwrap().clone();
+        let expected = timeline.sample(t);
+        let actual = &app.world().get::<DancerControls>(dancer).unwrap().0;
+        for (a, e) in [
+            (actual.left_leg.position, expected.left_leg.position),
+            (actual.right_leg.position, expected.right_leg.position),
+            (actual.upper_body.position, expected.upper_body.position),
+            (actual.locator.position, expected.locator.position),
+        ] {
+            assert!((a - e).length() < 1e-5, "dancer {dancer:?} at {t}: {a} vs {e}");
+        }
+        assert!((actual.locator.yaw - expected.locator.yaw).abs() < 1e-5);
+    }
+}
+
+#[test]
+fn troupe_follows_the_song_with_beats_and_moves_reported() {
+    let mut app = app();
+    let (song, dancers, map) = troupe_scene(&mut app);
+    let timelines: Vec<_> =
+        dancers.iter().map(|&d| app.world().get::<Choreography>(d).unwrap().timeline().unwrap().clone()).collect();
+    assert!(!std::sync::Arc::ptr_eq(&timelines[1], &timelines[2]), "the canon has its own timeline");
+    let mut beats_seen = Vec::new();
+    let mut started: Vec<Vec<usize>> = vec![Vec::new(); dancers.len()];
+    let mut previous = song_clock(&app, song).seconds();
+    for _ in 0..1200 {
+        app.update();
+        let now = song_clock(&app, song).seconds();
+        assert_controls_match_timeline(&app, song, &dancers);
+        for beat in app.world().resource::<Messages<BeatMessage>>().iter_current_update_messages() {
+            assert!(
+                beat.time > previous && beat.time <= now,
+                "beat {} at {} outside ({previous}, {now}]",
+                beat.index,
+                beat.time
+            );
+            beats_seen.push(*beat);
+        }
+        for message in app.world().resource::<Messages<MoveStarted>>().iter_current_update_messages() {
+            let k = dancers.iter().position(|&d| d == message.dancer).unwrap();
+            let start = message.dance_move.timed_move().start;
+            assert!(start > previous - 1e-9 && start <= now, "move {} starts at {start}", message.dance_move.name());
+            started[k].push(message.dance_move.index);
+        }
+        previous = now;
+    }
+    assert!(previous > 19.9);
+    // Once per beat, in order, with the map's strong/weak labels.
+    let expected: Vec<usize> =
+        map.beats.iter().enumerate().filter(|(_, b)| b.time <= previous).map(|(i, _)| i).collect();
+    let got: Vec<usize> = beats_seen.iter().map(|b| b.index).collect();
+    assert_eq!(got, expected[expected.len() - got.len()..].to_vec());
+    assert!(got.len() >= 36);
+    for beat in &beats_seen {
+        assert_eq!(beat.strong, map.beats[beat.index].strong);
+    }
+    // Every move that started in the run was reported once, in timeline order.
+    for (k, indices) in started.iter().enumerate() {
+        assert!(!indices.is_empty());
+        assert!(indices.windows(2).all(|w| w[1] == w[0] + 1), "dancer {k}: {indices:?}");
+        let last = timelines[k].move_index_at(previous).unwrap();
+        assert_eq!(*indices.last().unwrap(), last);
+    }
+}
+
+#[test]
+fn pausing_freezes_and_seeking_moves_dancers() {
+    let mut app = app();
+    let (song, dancers, _) = troupe_scene(&mut app);
+    for _ in 0..120 {
+        app.update();
+    }
+    app.world_mut().get_mut::<SongPlayback>(song).unwrap().pause();
+    app.update();
+    let frozen = app.world().get::<DancerControls>(dancers[0]).unwrap().0.clone();
+    for _ in 0..60 {
+        app.update();
+        let now = &app.world().get::<DancerControls>(dancers[0]).unwrap().0;
+        assert_eq!(now.left_leg.position, frozen.left_leg.position);
+        assert_eq!(now.upper_body.position, frozen.upper_body.position);
+    }
+    app.world_mut().get_mut::<SongPlayback>(song).unwrap().resume();
+    app.world_mut().get_mut::<SongPlayback>(song).unwrap().seek(30.0);
+    app.update();
+    assert!((song_clock(&app, song).seconds() - 30.0).abs() < 0.05);
+    assert_controls_match_timeline(&app, song, &dancers);
+}
+
+#[test]
+fn joints_carry_the_solved_pose() {
+    let mut app = app();
+    let (_, dancers, _) = troupe_scene(&mut app);
+    for _ in 0..90 {
+        app.update();
+    }
+    let rig = app.world().get::<bevy_music_dance::dance::DancerRig>(dancers[0]).unwrap().clone();
+    let pose = app.world().get::<DancerPose>(dancers[0]).unwrap().0.clone();
+    assert_eq!(rig.joints.len(), rig.rig.skeleton.joints.len());
+    for (joint, local) in rig.joints.iter().zip(&pose.local) {
+        let transform = app.world().get::<Transform>(*joint).unwrap();
+        assert!((transform.translation - Vec3::from_array(local.translation.to_array())).length() < 1e-6);
+    }
+    let names: Vec<String> = rig.joints.iter().map(|&j| app.world().get::<Name>(j).unwrap().to_string()).collect();
+    assert_eq!(names.len(), rig.rig.skeleton.joints.len());
+}
