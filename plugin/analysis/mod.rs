@@ -1,9 +1,29 @@
 //! Music analysis: mono audio in, [`BeatMap`] out. Pure Rust, no bevy types.
 
+pub mod auto;
 mod beat_list;
 mod beat_map;
+mod error;
+pub mod eval;
 mod settings;
+pub mod thesis;
 
 pub use beat_list::{ListedBeat, format_beat_list, parse_beat_list};
 pub use beat_map::{Beat, BeatMap, Dynamics, DynamicsChange, DynamicsSpan, Tempo, TempoCandidate};
+pub use error::AnalysisError;
 pub use settings::AnalysisSettings;
+
+/// Analyses `audio` with the algorithm and parameters `settings` names.
+pub fn analyze(audio: &crate::audio::Audio, settings: &AnalysisSettings) -> Result<BeatMap, AnalysisError> {
+    match settings {
+        AnalysisSettings::Constant { bpm, first_beat, beats_per_bar } => {
+            Ok(BeatMap::constant_tempo(*bpm, audio.duration(), *first_beat, *beats_per_bar))
+        }
+        AnalysisSettings::Listed => Err(AnalysisError::InvalidParameter {
+            name: "settings",
+            reason: "a listed beat map is read from its beat list, not analysed".into(),
+        }),
+        AnalysisSettings::Auto(params) => auto::analyze(audio, params),
+        AnalysisSettings::Thesis(params) => thesis::analyze(audio, params),
+    }
+}

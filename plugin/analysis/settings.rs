@@ -9,4 +9,15 @@ pub enum AnalysisSettings {
     Constant { bpm: f64, first_beat: f64, beats_per_bar: u8 },
     /// Beats read from a list (a ground-truth `.beats` file, a MIDI tempo map): no analysis.
     Listed,
+    /// The default, fully automatic algorithm ([`crate::analysis::auto`]).
+    Auto(crate::analysis::auto::AutoParams),
+    /// The thesis's algorithms, faithfully ([`crate::analysis::thesis`]); needs a per-song threshold.
+    Thesis(crate::analysis::thesis::ThesisParams),
+}
+
+impl Default for AnalysisSettings {
+    /// The default algorithm with its default constants: what the plugin uses.
+    fn default() -> Self {
+        Self::Auto(crate::analysis::auto::AutoParams::default())
+    }
 }

@@ -1,0 +1,316 @@
+//! The default, fully automatic analysis: no per-song threshold, ever.
+//!
+//! Pipeline (one STFT pass, then cheap curve processing):
+//! 1. log-magnitude spectral flux on a log-frequency filterbank (Böck et al. 2012),
+//!    level-independent, plus a bass-band flux and the K-weighted frame power;
+//! 2. an autocorrelation tempogram with a log-Gaussian tempo prior (Ellis 2007)
+//!    and a Viterbi path through it for the local tempo;
+//! 3. dynamic-programming beat tracking that follows that local tempo (Ellis 2007);
+//! 4. meter and bar phase from beat-synchronous bass accents;
+//! 5. BS.1770 loudness quantised to levels 1..=5 relative to the song.
+//!
+//! See `docs/analysis.md` for the reasoning and measured accuracy.
+
+mod kweight;
+mod loudness;
+mod meter;
+mod spectrum;
+mod tempo;
+#[cfg(test)]
+mod tests;
+mod tracker;
+
+use serde::{Deserialize, Serialize};
+
+use crate::analysis::{AnalysisError, AnalysisSettings, Beat, BeatMap, Tempo, TempoCandidate};
+use crate::audio::Audio;
+
+/// Constants of the default algorithm. None of them is a per-song setting: the
+/// defaults are meant for every song.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct AutoParams {
+    /// Onset-curve frames per second.
+    pub frame_rate: f64,
+    /// STFT window in seconds (rounded to a power of two in samples).
+    pub window_seconds: f64,
+    /// Log-frequency filterbank: lowest/highest frequency (Hz) and bands per octave.
+    pub min_hz: f64,
+    pub max_hz: f64,
+    pub bands_per_octave: f64,
+    /// Upper edge of the bass bands used for the bar phase, Hz.
+    pub bass_max_hz: f64,
+    /// Frames between the spectra differenced by the flux.
+    pub flux_lag: usize,
+    /// Seconds the onset curve lags the sound it responds to (subtracted from beat times).
+    pub onset_latency: f64,
+    /// Tempo range searched, BPM.
+    pub min_bpm: f64,
+    pub max_bpm: f64,
+    /// Log-Gaussian tempo prior: centre (BPM) and width (octaves).
+    pub prior_bpm: f64,
+    pub prior_octaves: f64,
+    /// Tempogram window and hop, seconds.
+    pub tempo_window_seconds: f64,
+    pub tempo_hop_seconds: f64,
+    /// Cost of a one-octave local tempo change between tempogram windows.
+    pub tempo_change_penalty: f64,
+    /// Weight of regular beat intervals against onset strength in the beat tracker.
+    pub tightness: f32,
+    /// How much clearer a 3-beat bar pattern must be than a 4-beat one.
+    pub triple_meter_bias: f32,
+    /// Dynamics curve rate (Hz), level width (LU), extremes listed, span size.
+    pub dynamics_rate: f64,
+    pub level_step_lu: f64,
+    pub dynamics_extremes: usize,
+    pub span_min_lu: f64,
+    pub span_min_seconds: f64,
+}
+
+impl Default for AutoParams {
+    fn default() -> Self {
+        Self {
+            frame_rate: 100.0,
+            window_seconds: 0.046,
+            min_hz: 30.0,
+            max_hz: 16_000.0,
+            bands_per_octave: 6.0,
+            bass_max_hz: 200.0,
+            flux_lag: 2,
+            onset_latency: 0.0,
+            min_bpm: 40.0,
+            max_bpm: 240.0,
+            prior_bpm: 120.0,
+            prior_octaves: 1.0,
+            tempo_window_seconds: 12.0,
+            tempo_hop_seconds: 1.0,
+            tempo_change_penalty: 2.0,
+            tightness: 400.0,
+            triple_meter_bias: 1.3,
+            dynamics_rate: 50.0,
+            level_step_lu: 3.0,
+            dynamics_extremes: 50,
+            span_min_lu: 6.0,
+            span_min_seconds: 2.0,
+        }
+    }
+}
+
+/// Shortest audio the default algorithm analyses, seconds.
+pub const MIN_SECONDS: f64 = 1.0;
+/// Lowest sample rate accepted, Hz.
+pub const MIN_SAMPLE_RATE: u32 = 1_000;
+/// A peak below this (about -120 dBFS) is silence.
+const SILENCE_PEAK: f32 = 1e-6;
+
+/// Analyses `audio` with the default algorithm.
+pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisError> {
+    check_params(params)?;
+    if audio.samples.is_empty() {
+        return Err(AnalysisError::Empty);
+    }
+    if audio.sample_rate < MIN_SAMPLE_RATE {
+        return Err(AnalysisError::InvalidSampleRate(audio.sample_rate));
+    }
+    let duration = audio.duration();
+    if duration < MIN_SECONDS {
+        return Err(AnalysisError::TooShort { seconds: duration, minimum: MIN_SECONDS });
+    }
+    let mut peak = 0f32;
+    for (index, &s) in audio.samples.iter().enumerate() {
+        if !s.is_finite() {
+            return Err(AnalysisError::NonFinite { index });
+        }
+        peak = peak.max(s.abs());
+    }
+    if peak < SILENCE_PEAK {
+        return Err(AnalysisError::Silent);
+    }
+
+    let spectrum_config = spectrum::SpectrumConfig {
+        frame_rate: params.frame_rate,
+        window_seconds: params.window_seconds,
+        min_hz: params.min_hz,
+        max_hz: params.max_hz,
+        bands_per_octave: params.bands_per_octave,
+        bass_max_hz: params.bass_max_hz,
+        flux_lag: params.flux_lag,
+    };
+    let features = spectrum::analyze_frames(&audio.samples, audio.sample_rate, peak, &spectrum_config);
+    let fps = features.frame_rate;
+    let novelty = normalised_novelty(&features.onset, fps).ok_or(AnalysisError::NoBeats)?;
+
+    let tempo_config = tempo::TempoConfig {
+        frame_rate: fps,
+        min_bpm: params.min_bpm,
+        max_bpm: params.max_bpm,
+        prior_bpm: params.prior_bpm,
+        prior_octaves: params.prior_octaves,
+        window_seconds: params.tempo_window_seconds,
+        hop_seconds: params.tempo_hop_seconds,
+        change_penalty: params.tempo_change_penalty,
+    };
+    let estimate = tempo::estimate(&novelty, &tempo_config);
+    let score = smooth(&novelty, estimate.period / 32.0);
+    let frames = tracker::track(&score, &estimate.local_period, params.tightness);
+    if frames.len() < 2 {
+        return Err(AnalysisError::NoBeats);
+    }
+
+    let radius = ((estimate.period / 8.0).round() as usize).max(1);
+    let bass = normalised_novelty(&features.bass_onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
+    let bass_accents = meter::accents_at(&bass, &frames, radius);
+    let phase = meter::bar_phase(&bass_accents, params.triple_meter_bias);
+    let strengths = beat_strengths(&score, &frames);
+    let per_bar = usize::from(phase.beats_per_bar);
+    let shift = (per_bar - phase.first_downbeat % per_bar) % per_bar;
+    let beats: Vec<Beat> = frames
+        .iter()
+        .zip(&strengths)
+        .enumerate()
+        .map(|(i, (&f, &s))| {
+            let time = (f as f64 / fps - params.onset_latency).clamp(0.0, duration);
+            Beat::in_meter(time, s, (i + shift) as u32, phase.beats_per_bar)
+        })
+        .collect();
+
+    let bpm = main_tempo(&beats).unwrap_or(60.0 * fps / estimate.period);
+    let candidates = tempo_candidates(bpm, &estimate.candidates);
+    let dynamics_config = loudness::DynamicsConfig {
+        rate: params.dynamics_rate,
+        level_step_lu: params.level_step_lu,
+        extremes: params.dynamics_extremes,
+        span_min_lu: params.span_min_lu,
+        span_min_seconds: params.span_min_seconds,
+    };
+    let dynamics = loudness::dynamics(&features.k_power, fps, &dynamics_config);
+    Ok(BeatMap {
+        duration,
+        tempo: Tempo { bpm, candidates },
+        beats,
+        dynamics,
+        settings: AnalysisSettings::Auto(params.clone()),
+    })
+}
+
+fn check_params(p: &AutoParams) -> Result<(), AnalysisError> {
+    let bad = |name: &'static str, reason: &str| Err(AnalysisError::InvalidParameter { name, reason: reason.into() });
+    let positive = [
+        ("frame_rate", p.frame_rate),
+        ("window_seconds", p.window_seconds),
+        ("min_hz", p.min_hz),
+        ("bands_per_octave", p.bands_per_octave),
+        ("min_bpm", p.min_bpm),
+        ("prior_bpm", p.prior_bpm),
+        ("prior_octaves", p.prior_octaves),
+        ("tempo_window_seconds", p.tempo_window_seconds),
+        ("tempo_hop_seconds", p.tempo_hop_seconds),
+        ("dynamics_rate", p.dynamics_rate),
+        ("level_step_lu", p.level_step_lu),
+    ];
+    for (name, v) in positive {
+        if !(v.is_finite() && v > 0.0) {
+            return bad(name, "must be a positive number");
+        }
+    }
+    if p.max_hz.is_nan() || p.max_hz <= p.min_hz {
+        return bad("max_hz", "must be above min_hz");
+    }
+    if !(p.max_bpm > p.min_bpm && p.max_bpm.is_finite()) {
+        return bad("max_bpm", "must be above min_bpm");
+    }
+    if !(p.frame_rate <= 1000.0 && p.window_seconds <= 1.0) {
+        return bad("frame_rate", "frame rate at most 1000 Hz and window at most 1 s");
+    }
+    if !(p.tightness.is_finite() && p.tightness >= 0.0) {
+        return bad("tightness", "must be a non-negative number");
+    }
+    if !p.onset_latency.is_finite() || !p.tempo_change_penalty.is_finite() || !p.triple_meter_bias.is_finite() {
+        return bad("onset_latency", "all parameters must be finite");
+    }
+    Ok(())
+}
+
+/// The onset curve minus its local mean (1 s), half-wave rectified and divided by
+/// its standard deviation. `None` when the curve is flat (no onsets at all).
+fn normalised_novelty(onset: &[f32], fps: f64) -> Option<Vec<f32>> {
+    let width = (fps.round() as usize).max(1);
+    let mut prefix = Vec::with_capacity(onset.len() + 1);
+    prefix.push(0f64);
+    for v in onset {
+        prefix.push(prefix.last().copied().unwrap_or(0.0) + f64::from(*v));
+    }
+    let mut out: Vec<f32> = (0..onset.len())
+        .map(|t| {
+            let lo = t.saturating_sub(width / 2);
+            let hi = (lo + width).min(onset.len());
+            let mean = (prefix[hi] - prefix[lo]) / (hi - lo) as f64;
+            (f64::from(onset[t]) - mean).max(0.0) as f32
+        })
+        .collect();
+    let n = out.len().max(1) as f64;
+    let mean = out.iter().map(|&v| f64::from(v)).sum::<f64>() / n;
+    let var = out.iter().map(|&v| (f64::from(v) - mean).powi(2)).sum::<f64>() / n;
+    if var <= 1e-20 {
+        return None;
+    }
+    let scale = (1.0 / var.sqrt()) as f32;
+    out.iter_mut().for_each(|v| *v *= scale);
+    Some(out)
+}
+
+/// Gaussian smoothing with standard deviation `sigma` frames (unnormalised kernel
+/// peak 1, as in Ellis 2007, so the onset scale the tightness refers to is kept).
+fn smooth(x: &[f32], sigma: f64) -> Vec<f32> {
+    let sigma = sigma.max(0.5);
+    let radius = (3.0 * sigma).ceil() as usize;
+    let kernel: Vec<f32> = (0..=2 * radius)
+        .map(|k| {
+            let d = k as f64 - radius as f64;
+            (-0.5 * (d / sigma).powi(2)).exp() as f32
+        })
+        .collect();
+    (0..x.len())
+        .map(|t| {
+            let mut acc = 0f32;
+            for (k, w) in kernel.iter().enumerate() {
+                if let Some(&v) = (t + k).checked_sub(radius).and_then(|i| x.get(i)) {
+                    acc += w * v;
+                }
+            }
+            acc
+        })
+        .collect()
+}
+
+/// Beat strengths in 0..=1: the onset score at each beat over the 95th percentile.
+fn beat_strengths(score: &[f32], frames: &[usize]) -> Vec<f32> {
+    let values: Vec<f32> = frames.iter().map(|&f| score[f]).collect();
+    let mut sorted = values.clone();
+    sorted.sort_by(f32::total_cmp);
+    let reference = sorted[((sorted.len() - 1) as f64 * 0.95).round() as usize];
+    values.iter().map(|&v| if reference > 0.0 { (v / reference).clamp(0.0, 1.0) } else { 0.0 }).collect()
+}
+
+/// The song's main tempo: 60 / the median of the mean beat interval over spans of
+/// 8 beats (precise despite the frame grid, and the most common tempo when it changes).
+fn main_tempo(beats: &[Beat]) -> Option<f64> {
+    const SPAN: usize = 8;
+    let span = SPAN.min(beats.len().checked_sub(1)?);
+    if span == 0 {
+        return None;
+    }
+    let mut intervals: Vec<f64> =
+        beats.windows(span + 1).map(|w| (w[span].time - w[0].time) / span as f64).filter(|d| *d > 0.0).collect();
+    intervals.sort_by(f64::total_cmp);
+    intervals.get(intervals.len() / 2).map(|d| 60.0 / d)
+}
+
+/// Candidates for the map: the main tempo first, then the tempogram's other peaks.
+fn tempo_candidates(bpm: f64, peaks: &[(f64, f64)]) -> Vec<TempoCandidate> {
+    let near = |a: f64, b: f64| (a / b - 1.0).abs() < 0.04;
+    let main_weight = peaks.iter().find(|(b, _)| near(*b, bpm)).map_or(0.0, |p| p.1);
+    let mut out = vec![TempoCandidate { bpm, weight: main_weight }];
+    out.extend(peaks.iter().filter(|(b, _)| !near(*b, bpm)).map(|&(bpm, weight)| TempoCandidate { bpm, weight }));
+    out
+}

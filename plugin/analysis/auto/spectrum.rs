@@ -1,0 +1,225 @@
+//! One pass of short-time Fourier analysis that yields every per-frame feature the
+//! default algorithm needs: the onset-strength (spectral flux) curve, a bass-band
+//! flux for the bar phase, and the K-weighted power for loudness.
+
+use std::f64::consts::PI;
+
+use rustfft::FftPlanner;
+use rustfft::num_complex::Complex;
+
+use super::kweight::KWeighting;
+
+/// Short-time analysis constants.
+#[derive(Clone, Copy, Debug)]
+pub struct SpectrumConfig {
+    /// Feature frames per second.
+    pub frame_rate: f64,
+    /// Analysis window length in seconds (rounded to a power of two in samples).
+    pub window_seconds: f64,
+    /// Lowest and highest frequency of the log-frequency filterbank, Hz.
+    pub min_hz: f64,
+    pub max_hz: f64,
+    /// Filterbank resolution.
+    pub bands_per_octave: f64,
+    /// Bands below this frequency feed the bass flux.
+    pub bass_max_hz: f64,
+    /// Frames between the two spectra whose difference is the flux.
+    pub flux_lag: usize,
+}
+
+/// The per-frame features. Frame `i` is centred on `i / frame_rate` seconds.
+#[derive(Clone, Debug, Default)]
+pub struct Features {
+    pub frame_rate: f64,
+    /// Half-wave rectified log-magnitude spectral flux summed over all bands.
+    pub onset: Vec<f32>,
+    /// The same flux summed over the bass bands only.
+    pub bass_onset: Vec<f32>,
+    /// Mean square of the K-weighted signal in the frame (BS.1770 weighting).
+    pub k_power: Vec<f32>,
+}
+
+/// Computes the features of `samples` at `sample_rate`. `peak` is the largest
+/// absolute sample: the log compression is relative to it, so the onset curve
+/// does not depend on the recording level.
+pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &SpectrumConfig) -> Features {
+    let rate = f64::from(sample_rate);
+    let size = window_size(rate, config.window_seconds);
+    let half = size / 2;
+    let frames = ((samples.len() as f64 / rate) * config.frame_rate).ceil().max(1.0) as usize;
+    let fft = FftPlanner::<f32>::new().plan_fft_forward(size);
+    let mut scratch = vec![Complex::default(); fft.get_inplace_scratch_len()];
+    let mut buffer = vec![Complex::default(); size];
+
+    let window = hann(size);
+    let window_energy: f64 = window.iter().map(|w| f64::from(*w) * f64::from(*w)).sum();
+    // Samples are scaled by 1/peak inside the window.
+    let scaled_window: Vec<f32> = window.iter().map(|w| w / peak).collect();
+    let bands = FilterBank::new(size, rate, config);
+    let kw = KWeighting::new(rate);
+    // Squared K-weighting gain per bin, with the one-sided doubling and the
+    // Parseval normalisation folded in, and the 1/peak scaling undone.
+    let k_gain: Vec<f32> = (0..=half)
+        .map(|k| {
+            let f = k as f64 * rate / size as f64;
+            let side = if k == 0 || k == half { 1.0 } else { 2.0 };
+            (kw.power_gain(f) * side * f64::from(peak) * f64::from(peak) / (size as f64 * window_energy)) as f32
+        })
+        .collect();
+
+    let mut out = Features {
+        frame_rate: config.frame_rate,
+        onset: Vec::with_capacity(frames),
+        bass_onset: Vec::with_capacity(frames),
+        k_power: Vec::with_capacity(frames),
+    };
+    let lag = config.flux_lag.max(1);
+    // Ring of the last `lag + 1` log-band spectra.
+    let mut history = vec![vec![0f32; bands.count]; lag + 1];
+    let mut power = [vec![0f32; half + 1], vec![0f32; half + 1]];
+    let mut frame = 0;
+    while frame < frames {
+        // Two real frames per complex FFT: frame in the real part, the next in the imaginary part.
+        let pair = (frames - frame).min(2);
+        buffer.fill(Complex::default());
+        for j in 0..pair {
+            let centre = ((frame + j) as f64 * rate / config.frame_rate).round() as isize;
+            let start = centre - half as isize;
+            let first = (-start).clamp(0, size as isize) as usize;
+            let last = (samples.len() as isize - start).clamp(0, size as isize) as usize;
+            for n in first..last.max(first) {
+                let v = samples[(start + n as isize) as usize] * scaled_window[n];
+                if j == 0 {
+                    buffer[n].re = v;
+                } else {
+                    buffer[n].im = v;
+                }
+            }
+        }
+        fft.process_with_scratch(&mut buffer, &mut scratch);
+        for k in 0..=half {
+            let z = buffer[k];
+            let zc = buffer[(size - k) % size].conj();
+            power[0][k] = (z + zc).norm_sqr() * 0.25;
+            power[1][k] = (z - zc).norm_sqr() * 0.25;
+        }
+        for p in power.iter().take(pair) {
+            let slot = out.onset.len() % (lag + 1);
+            let previous = (out.onset.len() + 1) % (lag + 1); // the spectrum `lag` frames back
+            bands.log_magnitudes(p, &mut history[slot]);
+            let (mut flux, mut bass) = (0f32, 0f32);
+            if out.onset.len() >= lag {
+                for (b, (now, before)) in history[slot].iter().zip(&history[previous]).enumerate() {
+                    let rise = (now - before).max(0.0);
+                    flux += rise;
+                    if b < bands.bass_count {
+                        bass += rise;
+                    }
+                }
+            }
+            out.onset.push(flux);
+            out.bass_onset.push(bass);
+            out.k_power.push(p.iter().zip(&k_gain).map(|(p, g)| p * g).sum());
+        }
+        frame += pair;
+    }
+    out
+}
+
+/// The power-of-two window length nearest to `seconds` at `rate` (at least 64 samples).
+fn window_size(rate: f64, seconds: f64) -> usize {
+    let exact = (rate * seconds).max(64.0);
+    1usize << exact.log2().round() as u32
+}
+
+fn hann(size: usize) -> Vec<f32> {
+    (0..size).map(|n| (0.5 - 0.5 * (2.0 * PI * n as f64 / size as f64).cos()) as f32).collect()
+}
+
+/// Rectangular log-frequency bands over FFT bins.
+struct FilterBank {
+    /// Band of each bin (`usize::MAX` = outside the bank).
+    band_of_bin: Vec<usize>,
+    count: usize,
+    bass_count: usize,
+}
+
+impl FilterBank {
+    fn new(size: usize, rate: f64, config: &SpectrumConfig) -> Self {
+        let max_hz = config.max_hz.min(rate / 2.0);
+        let mut band_of_bin = vec![usize::MAX; size / 2 + 1];
+        let mut count = 0;
+        let mut bass_count = 0;
+        let mut last_raw = None;
+        for (k, slot) in band_of_bin.iter_mut().enumerate().skip(1) {
+            let f = k as f64 * rate / size as f64;
+            if f < config.min_hz || f > max_hz {
+                continue;
+            }
+            // Bands narrower than a bin merge with their neighbour: renumber consecutively.
+            let raw = (config.bands_per_octave * (f / config.min_hz).log2()).floor() as i64;
+            if last_raw != Some(raw) {
+                last_raw = Some(raw);
+                count += 1;
+                if f < config.bass_max_hz {
+                    bass_count = count;
+                }
+            }
+            *slot = count - 1;
+        }
+        Self { band_of_bin, count, bass_count }
+    }
+
+    /// Log-compressed band magnitudes `ln(1 + sqrt(band power))` of one power spectrum.
+    fn log_magnitudes(&self, power: &[f32], out: &mut [f32]) {
+        out.iter_mut().for_each(|v| *v = 0.0);
+        for (p, &band) in power.iter().zip(&self.band_of_bin) {
+            if band != usize::MAX {
+                out[band] += p;
+            }
+        }
+        out.iter_mut().for_each(|v| *v = v.sqrt().ln_1p());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn config() -> SpectrumConfig {
+        SpectrumConfig {
+            frame_rate: 100.0,
+            window_seconds: 0.046,
+            min_hz: 30.0,
+            max_hz: 16_000.0,
+            bands_per_octave: 6.0,
+            bass_max_hz: 200.0,
+            flux_lag: 2,
+        }
+    }
+
+    #[test]
+    fn window_sizes_follow_the_sample_rate() {
+        assert_eq!(window_size(44_100.0, 0.046), 2048);
+        assert_eq!(window_size(22_050.0, 0.046), 1024);
+        assert_eq!(window_size(48_000.0, 0.046), 2048);
+        assert_eq!(window_size(1_000.0, 0.046), 64);
+    }
+
+    #[test]
+    fn a_click_gives_one_flux_peak_and_sine_power_is_its_mean_square() {
+        let rate = 44_100;
+        let mut samples: Vec<f32> =
+            (0..rate * 2).map(|n| 0.5 * (2.0 * std::f32::consts::PI * 997.0 * n as f32 / rate as f32).sin()).collect();
+        for s in samples.iter_mut().skip(rate as usize).take(200) {
+            *s += 0.4;
+        }
+        let f = analyze_frames(&samples, rate, 0.9, &config());
+        assert_eq!(f.onset.len(), 200);
+        let peak = (0..f.onset.len()).max_by(|&a, &b| f.onset[a].total_cmp(&f.onset[b])).unwrap();
+        assert!((99..=102).contains(&peak), "flux peak at frame {peak}");
+        // K-weighting is about +0.7 dB at 1 kHz; mean square of a 0.5 sine is 0.125.
+        let ms = f.k_power[50];
+        assert!((ms / 0.125 - 1.17).abs() < 0.05, "k power {ms}");
+    }
+}

@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""Rebuilds the beat-tracking development set: real multi-instrument music with exact beats.
+
+    apt-get install freedoom fluidsynth fluid-soundfont-gm
+    python3 tools/devset/build.py OUT_DIR [WAD ...]
+
+Extracts the MIDI music of Freedoom's WAD files (default: the two Debian ones), renders the
+songs listed in SONGS with fluidsynth at 44.1 kHz (FluidR3 GM soundfont, its default reverb
+and chorus), trims the trailing silence fluidsynth adds, and writes `X.wav` + `X.beats`
+(exact beat times from the MIDI tempo map, see midi_beats.py) into OUT_DIR. Standard library
+plus the fluidsynth program only. The WAVs are large: keep OUT_DIR out of git.
+"""
+import os
+import struct
+import subprocess
+import sys
+import wave
+from array import array
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import midi_beats  # noqa: E402
+
+SOUNDFONT = '/usr/share/sounds/sf2/FluidR3_GM.sf2'
+DEFAULT_WADS = ['/usr/share/games/doom/freedoom1.wad', '/usr/share/games/doom/freedoom2.wad']
+
+# Chosen for variety: slow and fast, 3/4, 6/8 and changing meters, and tempo changes
+# (stepwise: E1M6, E3M9, AMPIE, STLKS2; ramps: E2M1, MESSAG; rubato: E2M9, READ_M).
+SONGS = [
+    'freedoom1_D_E1M1', 'freedoom1_D_E1M2', 'freedoom1_D_E1M3', 'freedoom1_D_E1M6', 'freedoom1_D_E1M8',
+    'freedoom1_D_E2M1', 'freedoom1_D_E2M7', 'freedoom1_D_E2M8', 'freedoom1_D_E2M9', 'freedoom1_D_E3M5',
+    'freedoom1_D_E3M9', 'freedoom1_D_INTER', 'freedoom2_D_AMPIE', 'freedoom2_D_BETWEE', 'freedoom2_D_COUNT2',
+    'freedoom2_D_DDTBL2', 'freedoom2_D_DOOM2', 'freedoom2_D_EVIL', 'freedoom2_D_IN_CIT', 'freedoom2_D_MESSAG',
+    'freedoom2_D_READ_M', 'freedoom2_D_RUNNI2', 'freedoom2_D_SHAWN3', 'freedoom2_D_STLKS2', 'freedoom2_D_STLKS3',
+    'freedoom2_D_THEDA2',
+]
+
+
+def wad_songs(path):
+    """(name, MIDI bytes) of every D_* music lump stored as MIDI (MUS lumps are skipped)."""
+    data = open(path, 'rb').read()
+    magic, count, offset = struct.unpack_from('<4sii', data, 0)
+    if magic not in (b'IWAD', b'PWAD'):
+        raise SystemExit(f'{path}: not a WAD file')
+    stem = os.path.splitext(os.path.basename(path))[0]
+    for k in range(count):
+        pos, size, name = struct.unpack_from('<ii8s', data, offset + 16 * k)
+        name = name.rstrip(b'\0').decode('ascii', 'replace')
+        blob = data[pos:pos + size]
+        if name.startswith('D_') and blob[:4] == b'MThd':
+            yield f'{stem}_{name}', blob
+
+
+def trim_trailing_silence(path, threshold=1e-4):
+    """Cuts the file after its last sample above `threshold` of full scale (plus 0.5 s)."""
+    with wave.open(path, 'rb') as w:
+        params = w.getparams()
+        frames = w.readframes(params.nframes)
+    assert params.sampwidth == 2, 'fluidsynth writes 16-bit PCM'
+    samples = array('h', frames)
+    limit = int(threshold * 32768)
+    last = len(samples) - 1
+    while last > 0 and abs(samples[last]) <= limit:
+        last -= 1
+    keep = min(len(samples), (last // params.nchannels + 1 + params.framerate // 2) * params.nchannels)
+    with wave.open(path, 'wb') as w:
+        w.setparams(params)
+        w.writeframes(samples[:keep].tobytes())
+
+
+def main(args):
+    if not args:
+        raise SystemExit(__doc__)
+    out, wads = args[0], args[1:] or DEFAULT_WADS
+    os.makedirs(out, exist_ok=True)
+    midis = dict(song for wad in wads for song in wad_songs(wad))
+    for name in SONGS:
+        if name not in midis:
+            print(f'{name}: not in the WADs, skipped')
+            continue
+        mid, wav = os.path.join(out, name + '.mid'), os.path.join(out, name + '.wav')
+        with open(mid, 'wb') as f:
+            f.write(midis[name])
+        subprocess.run(['fluidsynth', '-ni', '-q', '-r', '44100', '-F', wav, SOUNDFONT, mid],
+                       check=True, stdout=subprocess.DEVNULL)
+        trim_trailing_silence(wav)
+        with open(os.path.join(out, name + '.beats'), 'w') as f:
+            for seconds, in_bar in midi_beats.beats(mid)[0]:
+                f.write(f'{seconds:.6f}\t{in_bar}\n')
+        print(midi_beats.info(mid))
+
+
+if __name__ == '__main__':
+    main(sys.argv[1:])

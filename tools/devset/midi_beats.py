@@ -1,0 +1,163 @@
+#!/usr/bin/env python3
+"""Exact beat times of a standard MIDI file, from its tempo map and time signatures.
+
+    python3 midi_beats.py song.mid            > song.beats   # one beat per line: seconds TAB beat-in-bar
+    python3 midi_beats.py --info song.mid ...                  # tempo/meter summary per file
+
+Standard library only. The beat is the quarter note, except in compound meters
+(6/8, 9/8, 12/8 and their /16 forms) where it is the dotted note that groups three
+subdivisions, which is what a listener taps. Beats are listed from the bar line at or
+before the first note to the end of the last note, so the truth never asks for beats
+in silence.
+"""
+import struct
+import sys
+
+
+def read_vlq(data, pos):
+    value = 0
+    while True:
+        byte = data[pos]
+        pos += 1
+        value = (value << 7) | (byte & 0x7F)
+        if byte < 0x80:
+            return value, pos
+
+
+def parse(path):
+    """Returns (ticks_per_quarter, tempo events, time signatures, first note tick, last note-off tick)."""
+    data = open(path, 'rb').read()
+    if data[:4] != b'MThd':
+        raise SystemExit(f'{path}: not a standard MIDI file')
+    hlen, = struct.unpack_from('>I', data, 4)
+    fmt, ntracks, division = struct.unpack_from('>HHH', data, 8)
+    if division & 0x8000:
+        raise SystemExit(f'{path}: SMPTE time division is not supported')
+    tempos, sigs = [], []
+    first_note, last_off = None, 0
+    pos = 8 + hlen
+    for _ in range(ntracks):
+        if data[pos:pos + 4] != b'MTrk':
+            break
+        tlen, = struct.unpack_from('>I', data, pos + 4)
+        end = pos + 8 + tlen
+        p, tick, status = pos + 8, 0, 0
+        while p < end:
+            delta, p = read_vlq(data, p)
+            tick += delta
+            b = data[p]
+            if b == 0xFF:
+                kind, length = data[p + 1], 0
+                length, q = read_vlq(data, p + 2)
+                body = data[q:q + length]
+                if kind == 0x51 and length == 3:
+                    tempos.append((tick, (body[0] << 16) | (body[1] << 8) | body[2]))
+                elif kind == 0x58 and length >= 2:
+                    sigs.append((tick, body[0], 2 ** body[1]))
+                p = q + length
+                if kind == 0x2F:
+                    break
+                continue
+            if b in (0xF0, 0xF7):
+                length, q = read_vlq(data, p + 1)
+                p = q + length
+                continue
+            if b & 0x80:
+                status = b
+                p += 1
+            kind = status & 0xF0
+            size = 1 if kind in (0xC0, 0xD0) else 2
+            a, v = data[p], (data[p + 1] if size == 2 else 0)
+            p += size
+            if kind == 0x90 and v > 0:
+                first_note = tick if first_note is None else min(first_note, tick)
+            if kind == 0x80 or (kind == 0x90 and v == 0):
+                last_off = max(last_off, tick)
+        pos = end
+    # Stable sort by tick: events at the same tick keep file order, the last one wins
+    # (what a sequencer playing the tracks in order does).
+    tempos.sort(key=lambda e: e[0])
+    sigs.sort(key=lambda e: e[0])
+    return division, tempos, sigs, first_note or 0, last_off
+
+
+class TempoMap:
+    def __init__(self, division, tempos):
+        self.division = division
+        # (tick, seconds at tick, microseconds per quarter from tick on)
+        self.points = [(0, 0.0, 500000)]
+        for tick, uspq in tempos:
+            t0, s0, u0 = self.points[-1]
+            s = s0 + (tick - t0) * u0 / 1e6 / division
+            if tick == t0:
+                self.points[-1] = (tick, s0, uspq)
+            else:
+                self.points.append((tick, s, uspq))
+
+    def seconds(self, tick):
+        t0, s0, u0 = self.points[0]
+        for point in self.points:
+            if point[0] <= tick:
+                t0, s0, u0 = point
+            else:
+                break
+        return s0 + (tick - t0) * u0 / 1e6 / self.division
+
+
+def meter_at(sigs, tick):
+    num, den, since = 4, 4, 0
+    for t, n, d in sigs:
+        if t <= tick:
+            num, den, since = n, d, t
+    return num, den, since
+
+
+def beat_unit(division, num, den):
+    """(ticks per beat, beats per bar) of a time signature."""
+    sub = division * 4 // den  # ticks per notated unit
+    if den >= 8 and num % 3 == 0 and num > 3:
+        return sub * 3, num // 3
+    return sub, num
+
+
+def beats(path):
+    division, tempos, sigs, first, last = parse(path)
+    tmap = TempoMap(division, tempos)
+    out = []
+    # Walk bar by bar from tick 0 so that beat-in-bar follows the time signatures.
+    tick, bar_tick = 0, 0
+    while bar_tick <= last:
+        num, den, _ = meter_at(sigs, bar_tick)
+        step, per_bar = beat_unit(division, num, den)
+        for k in range(per_bar):
+            tick = bar_tick + k * step
+            if tick > last:
+                break
+            out.append((tick, k + 1))
+        bar_tick += step * per_bar
+    first_bar = max([t for t, k in out if k == 1 and t <= first] or [0])
+    return [(tmap.seconds(t), k) for t, k in out if t >= first_bar], tmap, sigs, first, last
+
+
+def info(path):
+    division, tempos, sigs, first, last = parse(path)
+    tmap = TempoMap(division, tempos)
+    bpms = sorted({round(60e6 / u, 2) for _, u in tempos}) or [120.0]
+    meters = sorted({f'{n}/{d}' for _, n, d in sigs}) or ['4/4']
+    dur = tmap.seconds(last)
+    return f'{path}\t{dur:7.1f}s\ttempos={len(tempos)} {bpms[:6]}\tmeters={meters}\tfirst={tmap.seconds(first):.2f}s'
+
+
+def main(args):
+    if args and args[0] == '--info':
+        for path in args[1:]:
+            print(info(path))
+        return
+    if len(args) != 1:
+        raise SystemExit(__doc__)
+    for seconds, k in beats(args[0])[0]:
+        print(f'{seconds:.6f}\t{k}')
+
+
+if __name__ == '__main__':
+    main(sys.argv[1:])
