@@ -7,7 +7,7 @@ use crate::analysis::BeatMap;
 use crate::character::{self, RigCache};
 use crate::dance::{
     self, BeatMessage, DanceScript, DanceScriptLoader, DanceStyles, DynamicsMessage, MoveEnded, MoveStarted,
-    TimelineCache, Troupe, TroupeLoader,
+    ScriptErrors, TimelineCache, Troupe, TroupeLoader,
 };
 use crate::song::{self, AudioOutput, AudioOutputMode, BeatMapLoader, Song, SongFinished, SongLoader};
 
@@ -83,6 +83,7 @@ impl Plugin for MusicDancePlugin {
             .insert_resource(AudioOutput::open(self.audio_output))
             .init_resource::<DanceStyles>()
             .init_resource::<TimelineCache>()
+            .init_resource::<ScriptErrors>()
             .init_resource::<RigCache>()
             .init_asset::<Song>()
             .init_asset_loader::<SongLoader>()
@@ -114,7 +115,12 @@ impl Plugin for MusicDancePlugin {
             .add_systems(
                 PostUpdate,
                 (
-                    (dance::forget_changed_scripts, dance::assign_timelines, dance::advance_dancers)
+                    (
+                        dance::collect_script_errors,
+                        dance::forget_changed_scripts,
+                        dance::assign_timelines.run_if(dance::timelines_may_change),
+                        dance::advance_dancers,
+                    )
                         .chain()
                         .in_set(MusicDanceSystems::Choreography),
                     (dance::solve_poses, dance::write_joint_transforms).chain().in_set(MusicDanceSystems::Pose),

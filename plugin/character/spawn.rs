@@ -36,8 +36,8 @@ pub(crate) fn spawn_builtin_characters(
 ) {
     for (dancer_entity, dancer) in &dancers {
         let rig = rigs.rig(dancer.leg_length);
-        let mut joints: Vec<Entity> = Vec::with_capacity(rig.skeleton.joints.len());
-        for joint in &rig.skeleton.joints {
+        let mut joints: Vec<Entity> = Vec::with_capacity(rig.skeleton().joints.len());
+        for joint in &rig.skeleton().joints {
             let parent = joint.parent.map_or(dancer_entity, |p| joints[p]);
             let offset = Vec3::from_array(joint.rest_offset.to_array());
             let entity = commands

@@ -7,6 +7,7 @@ mod dancer;
 mod messages;
 mod pose;
 mod script_assets;
+mod script_errors;
 mod styles;
 mod timelines;
 
@@ -18,6 +19,8 @@ pub use messages::{BeatMessage, DynamicsMessage, MoveEnded, MoveRef, MoveStart, 
 pub use pose::DancerRig;
 pub(crate) use pose::{solve_poses, write_joint_transforms};
 pub use script_assets::{DanceScript, DanceScriptLoader, ScriptLoadError, Troupe, TroupeLoader};
+pub(crate) use script_errors::collect_script_errors;
+pub use script_errors::{ScriptError, ScriptErrors};
 pub use styles::DanceStyles;
 pub use timelines::{TimelineCache, TimelineKey};
-pub(crate) use timelines::{assign_timelines, forget_changed_scripts};
+pub(crate) use timelines::{assign_timelines, forget_changed_scripts, timelines_may_change};

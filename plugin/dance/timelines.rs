@@ -65,6 +65,20 @@ pub(crate) fn forget_changed_scripts(
     }
 }
 
+/// Whether anything a timeline depends on changed this frame (scripts, beat maps,
+/// dancers, songs' beat sources): otherwise assigning timelines is skipped.
+pub(crate) fn timelines_may_change(
+    mut troupes: MessageReader<AssetEvent<Troupe>>,
+    mut dances: MessageReader<AssetEvent<DanceScript>>,
+    mut beat_maps: MessageReader<AssetEvent<BeatMap>>,
+    dancers: Query<(), Changed<Dancer>>,
+    songs: Query<(), Changed<SongPlayer>>,
+) -> bool {
+    // Read every reader (no short-circuit), so old events are not seen again next frame.
+    let events = troupes.read().count() + dances.read().count() + beat_maps.read().count();
+    events > 0 || !dancers.is_empty() || !songs.is_empty()
+}
+
 /// Gives every dancer the timeline for its current key, compiling it once if needed.
 /// A dancer already dancing gets the new one as `pending` (taken at its next move boundary).
 #[allow(clippy::too_many_arguments)]

@@ -136,11 +136,11 @@ fn joints_carry_the_solved_pose() {
     }
     let rig = app.world().get::<bevy_music_dance::dance::DancerRig>(dancers[0]).unwrap().clone();
     let pose = app.world().get::<DancerPose>(dancers[0]).unwrap().0.clone();
-    assert_eq!(rig.joints.len(), rig.rig.skeleton.joints.len());
+    assert_eq!(rig.joints.len(), rig.rig.skeleton().joints.len());
     for (joint, local) in rig.joints.iter().zip(&pose.local) {
         let transform = app.world().get::<Transform>(*joint).unwrap();
         assert!((transform.translation - Vec3::from_array(local.translation.to_array())).length() < 1e-6);
     }
     let names: Vec<String> = rig.joints.iter().map(|&j| app.world().get::<Name>(j).unwrap().to_string()).collect();
-    assert_eq!(names.len(), rig.rig.skeleton.joints.len());
+    assert_eq!(names.len(), rig.rig.skeleton().joints.len());
 }

@@ -4,4 +4,5 @@
 
 mod clock;
 mod dancers;
+mod hot_reload;
 mod support;
