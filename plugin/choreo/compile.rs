@@ -279,6 +279,7 @@ fn initial_state(settings: &CompileSettings, dims: &BodyDims) -> (FootState, Tra
         facing,
         lift_level: [None; 2],
         long_step_level: None,
+        stance_centre: None,
     };
     (state, tracks)
 }
@@ -338,5 +339,113 @@ fn settle_state(state: &mut FootState, tracks: &Tracks, dims: &BodyDims) {
     let lead = (keys[0].base - keys[1].base).dot(forward);
     if lead.abs() > 0.02 * dims.leg {
         state.front = if lead > 0.0 { Side::Left } else { Side::Right };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::script::Segment;
+
+    fn planned(name: &str, part: Option<PartRef>, slot: (f64, f64)) -> PlannedMove {
+        PlannedMove {
+            name: name.to_string(),
+            part,
+            slot_start: slot.0,
+            slot_end: slot.1,
+            start: slot.0,
+            end: slot.1,
+            turn: None,
+            main: 0,
+            origin: vec![SourceLocation { file: "x.dance".into(), line: 2, column: 1, length: 4 }],
+        }
+    }
+
+    fn dance(moves: Vec<PlannedMove>) -> DancePlan {
+        let length = moves.iter().map(|m| m.slot_end).fold(0.0, f64::max);
+        DancePlan { file: "x.dance".into(), segments: vec![Segment { start_frame: Some(1), moves, length, origin: None }] }
+    }
+
+    fn run(plan: &DancePlan, beats: &BeatMap) -> (Timeline, Vec<Warning>) {
+        compile(plan, beats, &PrimitiveRegistry::celtic(), &CompileSettings::default())
+    }
+
+    #[test]
+    fn unknown_names_and_non_leg_controls_are_skipped_with_located_warnings() {
+        let beats = BeatMap::constant_tempo(120.0, 10.0, 0.0, 4);
+        let mut moves = vec![
+            planned("MOONWALK", None, (0.0, 0.5)),
+            planned("STAMP", Some(PartRef::Control("HeadCtrl".into())), (0.5, 1.0)),
+            planned("STAMP", Some(PartRef::Control("leftlegctrl".into())), (1.0, 1.5)),
+        ];
+        for (i, m) in moves.iter_mut().enumerate() {
+            m.main = i;
+        }
+        let (timeline, warnings) = run(&dance(moves), &beats);
+        assert_eq!(warnings.len(), 2, "{warnings:#?}");
+        assert!(warnings[0].message.contains("MOONWALK") && warnings[1].message.contains("HeadCtrl"));
+        assert_eq!(warnings[0].origin[0].line, 2);
+        let performed: Vec<bool> = timeline.moves.iter().map(|m| m.performed).collect();
+        assert_eq!(performed, [false, false, true]);
+        assert_eq!(timeline.moves[2].leg, Some(Side::Left));
+    }
+
+    #[test]
+    fn bad_input_never_panics() {
+        let beats = BeatMap::constant_tempo(120.0, 10.0, 0.0, 4);
+        let mut broken = planned("HOP", None, (0.0, 0.5));
+        broken.end = f64::NAN;
+        let mut backwards = planned("HOP", None, (1.0, 1.5));
+        backwards.end = 0.2;
+        let (timeline, warnings) = run(&dance(vec![broken, backwards]), &beats);
+        assert_eq!(warnings.len(), 2);
+        assert!(timeline.moves.is_empty());
+        assert!(timeline.sample(f64::NAN).left_leg.position.is_finite());
+
+        let mut empty_grid = BeatMap::constant_tempo(120.0, 10.0, 0.0, 4);
+        empty_grid.beats.clear();
+        let settings = CompileSettings {
+            fps: 0.0,
+            leg_length: -1.0,
+            constant_level: 0,
+            position: Vec3::NAN,
+            facing: f32::INFINITY,
+            offset_beats: f64::NAN,
+            ..Default::default()
+        };
+        let (timeline, _) = compile(
+            &dance(vec![planned("HOP", None, (0.0, 0.5)), planned("STEPFORWARD", None, (0.5, 1.0))]),
+            &empty_grid,
+            &PrimitiveRegistry::celtic(),
+            &settings,
+        );
+        for k in 0..100 {
+            let c = timeline.sample(f64::from(k) * 0.01);
+            assert!(c.left_leg.position.is_finite() && c.upper_body.position.is_finite());
+        }
+        let (timeline, warnings) = run(&DancePlan { file: String::new(), segments: Vec::new() }, &beats);
+        assert!(timeline.moves.is_empty() && warnings.is_empty() && timeline.end() == 0.0);
+        assert_eq!(timeline.foot_state_at(3.0), &timeline.initial);
+    }
+
+    #[test]
+    fn troupe_characters_use_their_own_dynamics_and_offset() {
+        let beats = BeatMap::constant_tempo(120.0, 10.0, 0.0, 4);
+        let mut map = beats.clone();
+        map.dynamics.levels.iter_mut().for_each(|l| *l = 5);
+        let character = |id, dynamics, offset_beats| crate::script::CharacterPlan {
+            id,
+            controls: Vec::new(),
+            dynamics,
+            style: "celtic".into(),
+            offset_beats,
+            dance: dance(vec![planned("HOP", None, (0.0, 0.5))]),
+        };
+        let troupe = TroupePlan { characters: vec![character(1, true, 0.0), character(2, false, 2.0)] };
+        let compiled = compile_troupe(&troupe, &map, &PrimitiveRegistry::celtic(), &CompileSettings::default());
+        assert_eq!(compiled.len(), 2);
+        assert_eq!((compiled[0].id, compiled[0].timeline.moves[0].level), (1, 5));
+        assert_eq!(compiled[1].timeline.moves[0].level, 3);
+        assert!((compiled[1].timeline.moves[0].start - 1.0).abs() < 1e-9, "two beats later at 120 BPM");
     }
 }

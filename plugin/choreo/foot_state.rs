@@ -31,6 +31,9 @@ pub struct FootState {
     pub lift_level: [Option<u8>; 2],
     /// The level of the latest LongStep (SlideBehindStep reuses it).
     pub long_step_level: Option<u8>,
+    /// Where the Celtic position was centred before ClickHeelsIn lined the feet up side
+    /// by side (ClickZigZag's RestoreFeet goes back there).
+    pub stance_centre: Option<Vec3>,
 }
 
 impl FootState {

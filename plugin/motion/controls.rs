@@ -11,6 +11,17 @@ use serde::{Deserialize, Serialize};
 
 use super::dims::BodyDims;
 
+/// `Ry(yaw) · Rx(pitch)` built from half-angle sines directly (one `sin_cos` per non-zero
+/// angle; rig solving calls this for every dancer every frame).
+pub fn yaw_pitch(yaw: f32, pitch: f32) -> Quat {
+    let (sy, cy) = (0.5 * yaw).sin_cos();
+    if pitch == 0.0 {
+        return Quat::from_xyzw(0.0, sy, 0.0, cy);
+    }
+    let (sp, cp) = (0.5 * pitch).sin_cos();
+    Quat::from_xyzw(cy * sp, sy * cp, -sy * sp, cy * cp)
+}
+
 /// Left or right side of the body.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Side {
@@ -124,7 +135,7 @@ pub struct UpperBodyControl {
 impl UpperBodyControl {
     /// The torso's rotation: yaw, then lean.
     pub fn rotation(&self) -> Quat {
-        Quat::from_rotation_y(self.yaw) * Quat::from_rotation_x(self.pitch)
+        yaw_pitch(self.yaw, self.pitch)
     }
 }
 
@@ -145,12 +156,17 @@ pub struct FootControl {
 impl FootControl {
     /// The foot's rotation: yaw, then heel raise (toes pitch down).
     pub fn rotation(&self) -> Quat {
-        Quat::from_rotation_y(self.yaw) * Quat::from_rotation_x(self.pitch)
+        yaw_pitch(self.yaw, self.pitch)
     }
 
     /// Where the ankle joint is for this control.
     pub fn ankle(&self, dims: &BodyDims) -> Vec3 {
-        self.position - self.rotation() * Vec3::new(0.0, -dims.ankle_height, dims.ball_forward)
+        self.ankle_with(self.rotation(), dims)
+    }
+
+    /// [`FootControl::ankle`] for a precomputed [`FootControl::rotation`].
+    pub fn ankle_with(&self, rotation: Quat, dims: &BodyDims) -> Vec3 {
+        self.position - rotation * Vec3::new(0.0, -dims.ankle_height, dims.ball_forward)
     }
 
     /// The horizontal direction the toes point.
@@ -176,8 +192,12 @@ pub struct HeadControl {
 }
 
 impl HeadControl {
+    /// Yaw, then nod, then roll (the identity, with no trigonometry, when all are 0).
     pub fn rotation(&self) -> Quat {
-        Quat::from_rotation_y(self.yaw) * Quat::from_rotation_x(self.pitch) * Quat::from_rotation_z(self.roll)
+        if self.roll == 0.0 {
+            return yaw_pitch(self.yaw, self.pitch);
+        }
+        yaw_pitch(self.yaw, self.pitch) * Quat::from_rotation_z(self.roll)
     }
 }
 
@@ -191,8 +211,12 @@ pub struct EarControl {
 }
 
 impl EarControl {
+    /// Flop forward, then sideways (the identity when both are 0).
     pub fn rotation(&self) -> Quat {
-        Quat::from_rotation_x(self.pitch) * Quat::from_rotation_z(self.roll)
+        if self.roll == 0.0 {
+            return yaw_pitch(0.0, self.pitch);
+        }
+        yaw_pitch(0.0, self.pitch) * Quat::from_rotation_z(self.roll)
     }
 }
 
@@ -270,6 +294,17 @@ mod tests {
         }
         assert_eq!(ControlId::from_thesis_name("leftlegctrl"), Some(ControlId::LeftLeg));
         assert_eq!(ControlId::from_thesis_name("nope"), None);
+    }
+
+    #[test]
+    fn yaw_pitch_matches_the_rotation_product() {
+        for (yaw, pitch) in [(0.0, 0.0), (0.7, 0.0), (-2.1, 0.4), (3.5, -0.9)] {
+            let slow = Quat::from_rotation_y(yaw) * Quat::from_rotation_x(pitch);
+            assert!(yaw_pitch(yaw, pitch).abs_diff_eq(slow, 1e-6), "{yaw} {pitch}");
+        }
+        assert_eq!(HeadControl::default().rotation(), Quat::IDENTITY);
+        let ear = EarControl { pitch: 0.3, roll: -0.2 };
+        assert!(ear.rotation().abs_diff_eq(Quat::from_rotation_x(0.3) * Quat::from_rotation_z(-0.2), 1e-6));
     }
 
     #[test]

@@ -57,14 +57,13 @@ pub fn perpendicular_towards(axis: Vec3, towards: Vec3) -> Vec3 {
 }
 
 /// The world rotation of a bone whose rest direction is −Y with its hinge on local X:
-/// local −Y points from `from` to `to`, local +Z points along `front` (made
-/// perpendicular to the bone).
-pub fn bone_rotation(from: Vec3, to: Vec3, front: Vec3) -> Quat {
-    let down = (to - from).normalize_or(Vec3::NEG_Y);
-    let y = -down;
+/// local −Y points from `from` to `to` (`length` apart), local +Z points along `front`
+/// (made perpendicular to the bone).
+pub fn bone_rotation(from: Vec3, to: Vec3, length: f32, front: Vec3) -> Quat {
+    let y = if length > 1e-6 { (from - to) / length } else { Vec3::Y };
     let z = perpendicular_towards(y, front);
     let x = y.cross(z);
-    Quat::from_mat3(&Mat3::from_cols(x, y, z)).normalize()
+    Quat::from_mat3(&Mat3::from_cols(x, y, z))
 }
 
 #[cfg(test)]
@@ -108,9 +107,10 @@ mod tests {
 
     #[test]
     fn bone_rotation_is_identity_for_a_rest_bone() {
-        let q = bone_rotation(Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO, Vec3::Z);
+        let q = bone_rotation(Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO, 1.0, Vec3::Z);
         assert!(q.abs_diff_eq(Quat::IDENTITY, 1e-6));
-        let q = bone_rotation(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0), Vec3::Y);
+        let q = bone_rotation(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0), 1.0, Vec3::Y);
+        assert!(q.is_normalized());
         assert!((q * Vec3::NEG_Y - Vec3::Z).length() < 1e-6);
     }
 }

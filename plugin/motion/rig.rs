@@ -3,7 +3,7 @@
 use glam::{Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
-use super::controls::{Controls, Side};
+use super::controls::{Controls, Side, yaw_pitch};
 use super::ik::{bone_rotation, solve_two_bone};
 use super::skeleton::{JointId, Skeleton};
 
@@ -65,15 +65,31 @@ impl Pose {
     }
 }
 
-/// The built-in character ready to solve: its skeleton plus IK.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// An arm solved in the chest's frame: the local transforms of shoulder, elbow, wrist.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct ArmLocals {
+    hand: Vec3,
+    joints: [JointTransform; 3],
+}
+
+/// The built-in character ready to solve: its skeleton plus IK. Arms holding the relaxed
+/// pose (the Celtic style keeps them still) reuse a solution computed once.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Rig {
-    pub skeleton: Skeleton,
+    skeleton: Skeleton,
+    relaxed_arms: [ArmLocals; 2],
 }
 
 impl Rig {
     pub fn new(skeleton: Skeleton) -> Self {
-        Self { skeleton }
+        let relaxed_arms =
+            Side::BOTH.map(|side| solve_arm(&skeleton, side, Controls::relaxed_hand(side, &skeleton.dims)));
+        Self { skeleton, relaxed_arms }
+    }
+
+    /// The skeleton this rig solves.
+    pub fn skeleton(&self) -> &Skeleton {
+        &self.skeleton
     }
 
     /// Solves the pose for `controls` (allocates the pose; see [`Rig::solve_into`]).
@@ -86,7 +102,8 @@ impl Rig {
     /// Solves into an existing pose with no allocation once `pose` is sized: root from the
     /// `Locator`, pelvis and spine from `upperBodyGroup`, legs by two-bone IK to the foot
     /// controls (knee pole along the toes, turned by `knee_out`), arms by two-bone IK to
-    /// the hand targets (elbows pointing back), head and ears from their controls.
+    /// the hand targets (elbows pointing back), head and ears from their controls. The
+    /// toes stay flat on the floor when the heel is raised.
     pub fn solve_into(&self, controls: &Controls, pose: &mut Pose) {
         let n = self.skeleton.joints.len();
         pose.world.resize(n, JointTransform::IDENTITY);
@@ -94,60 +111,83 @@ impl Rig {
         let joints = &self.skeleton.joints;
         let dims = &self.skeleton.dims;
         let offset = |j: JointId| joints[j.index()].rest_offset;
-        let w = &mut pose.world;
-        let set = |w: &mut Vec<JointTransform>, j: JointId, translation: Vec3, rotation: Quat| {
-            w[j.index()] = JointTransform { translation, rotation };
-        };
-        let follow = |w: &mut Vec<JointTransform>, j: JointId, parent: JointId, extra: Quat| {
-            let p = w[parent.index()];
-            w[j.index()] = JointTransform { translation: p.point(offset(j)), rotation: p.rotation * extra };
-        };
+        let mut place = |j: JointId, parent: Option<JointId>, l: JointTransform| place_joint(pose, j, parent, l);
+        let at = |j: JointId, rotation: Quat| JointTransform { translation: offset(j), rotation };
 
-        set(w, JointId::Root, controls.locator.position, Quat::from_rotation_y(controls.locator.yaw));
-        let torso = controls.upper_body.rotation();
-        set(w, JointId::Pelvis, controls.upper_body.position, torso);
-        follow(w, JointId::Spine, JointId::Pelvis, Quat::IDENTITY);
-        follow(w, JointId::Chest, JointId::Spine, Quat::IDENTITY);
-        follow(w, JointId::Neck, JointId::Chest, Quat::IDENTITY);
-        follow(w, JointId::Head, JointId::Neck, controls.head.rotation());
-        follow(w, JointId::LeftEar, JointId::Head, controls.left_ear.rotation());
-        follow(w, JointId::RightEar, JointId::Head, controls.right_ear.rotation());
+        let root = JointTransform { translation: controls.locator.position, rotation: yaw_pitch(controls.locator.yaw, 0.0) };
+        place(JointId::Root, None, root);
+        let pelvis = JointTransform { translation: controls.upper_body.position, rotation: controls.upper_body.rotation() };
+        place(JointId::Pelvis, Some(JointId::Root), root.inverse().mul(&pelvis));
+        place(JointId::Spine, Some(JointId::Pelvis), at(JointId::Spine, Quat::IDENTITY));
+        place(JointId::Chest, Some(JointId::Spine), at(JointId::Chest, Quat::IDENTITY));
+        place(JointId::Neck, Some(JointId::Chest), at(JointId::Neck, Quat::IDENTITY));
+        place(JointId::Head, Some(JointId::Neck), at(JointId::Head, controls.head.rotation()));
+        place(JointId::LeftEar, Some(JointId::Head), at(JointId::LeftEar, controls.left_ear.rotation()));
+        place(JointId::RightEar, Some(JointId::Head), at(JointId::RightEar, controls.right_ear.rotation()));
 
         for side in Side::BOTH {
+            let hand = controls.arm(side).hand;
+            let cached = &self.relaxed_arms[side.index()];
+            let arm = if cached.hand == hand { *cached } else { solve_arm(&self.skeleton, side, hand) };
             let [shoulder, elbow, wrist] = JointId::arm(side);
-            let chest = w[JointId::Chest.index()];
-            let root = chest.point(offset(shoulder));
-            let target = root + chest.rotation * controls.arm(side).hand;
-            let back = chest.rotation * Vec3::NEG_Z;
-            let s = solve_two_bone(root, target, self.skeleton.upper_arm, self.skeleton.forearm, back);
-            let front = chest.rotation * Vec3::Z;
-            set(w, shoulder, root, bone_rotation(root, s.mid, front));
-            set(w, elbow, s.mid, bone_rotation(s.mid, s.end, front));
-            set(w, wrist, s.end, w[elbow.index()].rotation);
+            place(shoulder, Some(JointId::Chest), arm.joints[0]);
+            place(elbow, Some(shoulder), arm.joints[1]);
+            place(wrist, Some(elbow), arm.joints[2]);
+        }
 
+        for side in Side::BOTH {
             let [hip, knee, ankle, toes] = JointId::leg(side);
             let foot = controls.foot(side);
-            let pelvis = w[JointId::Pelvis.index()];
-            let root = pelvis.point(offset(hip));
-            let target = foot.ankle(dims);
-            let axis = (target - root).normalize_or(Vec3::NEG_Y);
-            let pole = Quat::from_axis_angle(axis, -side.sign() * foot.knee_out) * foot.forward();
-            let s = solve_two_bone(root, target, dims.thigh, dims.shin, pole);
-            set(w, hip, root, bone_rotation(root, s.mid, pole));
-            set(w, knee, s.mid, bone_rotation(s.mid, s.end, pole));
+            let pelvis_world = pose.world[JointId::Pelvis.index()];
+            let root = pelvis_world.point(offset(hip));
             let foot_rot = foot.rotation();
-            set(w, ankle, s.end, foot_rot);
-            let ball = s.end + foot_rot * offset(toes);
-            set(w, toes, ball, Quat::from_rotation_y(foot.yaw));
-        }
-
-        for (i, joint) in joints.iter().enumerate() {
-            pose.local[i] = match joint.parent {
-                Some(p) => pose.world[p].inverse().mul(&pose.world[i]),
-                None => pose.world[i],
+            let target = foot.ankle_with(foot_rot, dims);
+            let toes_rot = yaw_pitch(foot.yaw, 0.0);
+            let forward = toes_rot * Vec3::Z;
+            let pole = if foot.knee_out == 0.0 {
+                forward
+            } else {
+                let axis = (target - root).normalize_or(Vec3::NEG_Y);
+                Quat::from_axis_angle(axis, -side.sign() * foot.knee_out) * forward
             };
+            let s = solve_two_bone(root, target, dims.thigh, dims.shin, pole);
+            let thigh_rot = bone_rotation(root, s.mid, dims.thigh, pole);
+            let shin_rot = bone_rotation(s.mid, s.end, dims.shin, pole);
+            let inverse_pelvis = pelvis_world.rotation.inverse();
+            let hip_local = JointTransform { translation: offset(hip), rotation: inverse_pelvis * thigh_rot };
+            place_joint(pose, hip, Some(JointId::Pelvis), hip_local);
+            place_joint(pose, knee, Some(hip), at(knee, thigh_rot.inverse() * shin_rot));
+            place_joint(pose, ankle, Some(knee), at(ankle, shin_rot.inverse() * foot_rot));
+            place_joint(pose, toes, Some(ankle), at(toes, foot_rot.inverse() * toes_rot));
         }
     }
+}
+
+/// Sets a joint's local transform and derives its world transform from its parent's.
+fn place_joint(pose: &mut Pose, joint: JointId, parent: Option<JointId>, local: JointTransform) {
+    pose.local[joint.index()] = local;
+    pose.world[joint.index()] = match parent {
+        Some(p) => pose.world[p.index()].mul(&local),
+        None => local,
+    };
+}
+
+/// Two-bone IK for an arm in the chest's frame: shoulder, elbow and wrist locals reaching
+/// for `hand` (relative to the shoulder), the elbow pointing back.
+fn solve_arm(skeleton: &Skeleton, side: Side, hand: Vec3) -> ArmLocals {
+    let [shoulder, elbow, wrist] = JointId::arm(side);
+    let offset = |j: JointId| skeleton.joints[j.index()].rest_offset;
+    let (upper, fore) = (skeleton.upper_arm, skeleton.forearm);
+    let root = offset(shoulder);
+    let s = solve_two_bone(root, root + hand, upper, fore, Vec3::NEG_Z);
+    let upper_rot = bone_rotation(root, s.mid, upper, Vec3::Z);
+    let fore_rot = bone_rotation(s.mid, s.end, fore, Vec3::Z);
+    let joints = [
+        JointTransform { translation: root, rotation: upper_rot },
+        JointTransform { translation: offset(elbow), rotation: upper_rot.inverse() * fore_rot },
+        JointTransform { translation: offset(wrist), rotation: Quat::IDENTITY },
+    ];
+    ArmLocals { hand, joints }
 }
 
 impl Default for Rig {
@@ -179,7 +219,7 @@ mod tests {
             assert!(bend.dot(controls.foot(side).forward()) > 0.0);
         }
         // Locals compose back to worlds.
-        for (i, joint) in rig.skeleton.joints.iter().enumerate() {
+        for (i, joint) in rig.skeleton().joints.iter().enumerate() {
             if let Some(p) = joint.parent {
                 let w = pose.world[p].mul(&pose.local[i]);
                 assert!((w.translation - pose.world[i].translation).length() < 1e-4);
@@ -191,10 +231,26 @@ mod tests {
     }
 
     #[test]
+    fn arms_reach_any_hand_target_not_only_the_relaxed_one() {
+        let rig = Rig::default();
+        let mut controls = Controls::standing(&rig.skeleton().dims, 0.3);
+        controls.left_arm.hand = Vec3::new(0.2, 0.1, 0.3);
+        controls.upper_body.yaw = 0.8;
+        let pose = rig.solve(&controls);
+        let chest = pose.world(JointId::Chest).rotation;
+        let wrist = pose.world(JointId::LeftWrist).translation;
+        let shoulder = pose.world(JointId::LeftShoulder).translation;
+        assert!((wrist - shoulder - chest * controls.left_arm.hand).length() < 1e-4);
+        let elbow = pose.world(JointId::LeftElbow).translation;
+        assert!(((elbow - shoulder).length() - rig.skeleton().upper_arm).abs() < 1e-4);
+        assert!(((wrist - elbow).length() - rig.skeleton().forearm).abs() < 1e-4);
+    }
+
+    #[test]
     fn solve_into_reuses_the_pose() {
         let rig = Rig::default();
-        let controls = Controls::standing(&rig.skeleton.dims, 0.3);
-        let mut pose = Pose::new(&rig.skeleton);
+        let controls = Controls::standing(&rig.skeleton().dims, 0.3);
+        let mut pose = Pose::new(rig.skeleton());
         let cap = pose.world.capacity();
         rig.solve_into(&controls, &mut pose);
         assert_eq!(pose.world.capacity(), cap);

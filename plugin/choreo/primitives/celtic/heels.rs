@@ -45,6 +45,15 @@ fn pivot_on_balls(ctx: &mut MoveContext<'_>, feet: &[Side], yaw_out: Option<f32>
     }
 }
 
+/// The centre of the Celtic position before the feet were lined up, if it is still
+/// near (a stale one, left by a ClickHeelsIn that was never restored, is forgotten).
+fn remembered_centre(ctx: &MoveContext<'_>, here: Vec3) -> Vec3 {
+    match ctx.state.stance_centre {
+        Some(centre) if (centre - here).length() < 0.3 * ctx.dims.leg => centre,
+        _ => here,
+    }
+}
+
 /// HeelsUp: onto the balls of the feet (the named foot, or both).
 pub fn heels_up(ctx: &mut MoveContext<'_>) -> Result<(), String> {
     pivot_on_balls(ctx, feet(ctx), None, HEELS_UP);
@@ -74,12 +83,15 @@ pub fn swing_heels_out(ctx: &mut MoveContext<'_>) -> Result<(), String> {
 /// onto the balls and turn in until the heels click.
 pub fn click_heels_in(ctx: &mut MoveContext<'_>) -> Result<(), String> {
     let d = *ctx.dims;
-    let centre = (ctx.foot_settled(Side::Left).base + ctx.foot_settled(Side::Right).base) * 0.5;
+    let here = (ctx.foot_settled(Side::Left).base + ctx.foot_settled(Side::Right).base) * 0.5;
+    let centre = remembered_centre(ctx, here);
+    ctx.state.stance_centre = Some(centre);
     let heel_to_ball = (d.ball_forward + d.heel_back) * CLICK_PITCH.cos();
     let half_gap = CLICK_GAP * d.leg + heel_to_ball * CLICK_YAW.sin();
     for side in Side::BOTH {
         let yaw = ctx.facing() + side.sign() * CLICK_YAW;
-        let ball = centre + ctx.left() * (side.sign() * half_gap) + ctx.forward() * (0.5 * heel_to_ball);
+        // Balls placed so the ankles stay centred where the feet were.
+        let ball = centre + ctx.left() * (side.sign() * half_gap) + ctx.forward() * (d.ball_forward * CLICK_YAW.cos());
         let mut to = ctx.planted(ball, yaw);
         to.control.pitch = CLICK_PITCH;
         let travel = (to.control.position - ctx.foot_settled(side).control.position).length();
@@ -97,11 +109,13 @@ pub fn click_heels_out(ctx: &mut MoveContext<'_>) -> Result<(), String> {
 }
 
 /// RestoreFeet (ClickZigZag's last half beat): from side by side back to the Celtic
-/// position around the same centre, the front foot in the first half, the back foot in
+/// position where it was before the heel clicks, the front foot in the first half, the back foot in
 /// the second.
 pub fn restore_feet(ctx: &mut MoveContext<'_>) -> Result<(), String> {
     let l = ctx.dims.leg;
-    let centre = (ctx.foot_settled(Side::Left).base + ctx.foot_settled(Side::Right).base) * 0.5;
+    let here = (ctx.foot_settled(Side::Left).base + ctx.foot_settled(Side::Right).base) * 0.5;
+    let centre = remembered_centre(ctx, here);
+    ctx.state.stance_centre = None;
     let front = ctx.state.front;
     for (side, window) in [(front, (0.0, 0.5)), (front.other(), (0.5, 1.0))] {
         let along = if side == front { 0.5 } else { -0.5 };

@@ -2,11 +2,11 @@
 //! ClickZigZag and Turn routines use. Every distance is a fraction of the leg length;
 //! the dynamics-scaled ones are `base × level` (thesis eq. 5.1).
 
-mod heels;
-mod jumps;
-mod legs;
-mod steps;
-mod turn;
+pub mod heels;
+pub mod jumps;
+pub mod legs;
+pub mod steps;
+pub mod turn;
 
 use glam::Vec3;
 
@@ -23,11 +23,14 @@ pub const STANCE_SIDE: f32 = 0.12;
 /// Toes pointed (heel pitch) of a leg stretched out in the air.
 pub const POINTED: f32 = 0.6;
 
+/// The motion code of one Celtic primitive.
+type Apply = fn(&mut MoveContext<'_>) -> Result<(), String>;
+
 /// A primitive given by a function.
 struct FnPrimitive {
     legs: LegRule,
     carries_body: bool,
-    apply: fn(&mut MoveContext<'_>) -> Result<(), String>,
+    apply: Apply,
 }
 
 impl PrimitiveMotion for FnPrimitive {
@@ -45,7 +48,7 @@ impl PrimitiveMotion for FnPrimitive {
 /// Registers every Celtic primitive under its canonical name.
 pub fn register(registry: &mut PrimitiveRegistry) {
     use LegRule::{Any, Back, Body, Front, Optional};
-    let table: [(&str, LegRule, bool, fn(&mut MoveContext<'_>) -> Result<(), String>); 28] = [
+    let table: [(&str, LegRule, bool, Apply); 28] = [
         ("CLICKHEELSIN", Body, false, heels::click_heels_in),
         ("CLICKHEELSOUT", Body, false, heels::click_heels_out),
         ("CROSS", Any, false, steps::cross),
@@ -140,4 +143,29 @@ pub fn initial_feet(center: Vec3, facing: f32, front: Side, leg: f32) -> [(Vec3,
         let base = center + fwd * (along * STANCE_FORWARD * leg) + left * (side.sign() * 0.5 * STANCE_SIDE * leg);
         (Vec3::new(base.x, 0.0, base.z), facing + side.sign() * TURN_OUT)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::choreo::style::{FootRole, PartRule, StyleCatalog};
+
+    #[test]
+    fn every_catalog_primitive_has_its_motion_with_the_catalog_s_foot_rule() {
+        let catalog = StyleCatalog::celtic();
+        let registry = PrimitiveRegistry::celtic();
+        assert_eq!(registry.names().len(), catalog.primitives.len());
+        for p in &catalog.primitives {
+            let motion = registry.get(&p.name).unwrap_or_else(|| panic!("no motion for {}", p.name));
+            let expected = match p.parts {
+                PartRule::Foot(FootRole::Front) => LegRule::Front,
+                PartRule::Foot(FootRole::Back) => LegRule::Back,
+                PartRule::None => LegRule::Body,
+                PartRule::Optional => LegRule::Optional,
+                PartRule::Required | PartRule::Control => LegRule::Any,
+            };
+            assert_eq!(motion.legs(), expected, "{}", p.name);
+        }
+        assert!(registry.get("hop").is_some(), "names are case-insensitive");
+    }
 }
