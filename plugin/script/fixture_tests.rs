@@ -223,3 +223,17 @@ fn the_demo_troupe_resolves_and_the_lead_keeps_time_with_the_line() {
     assert_eq!(c[0].dance.segments[0].length, 32.5);
     assert_eq!(c[0].dance.segments[1].length, 28.0);
 }
+
+#[test]
+fn the_language_guide_names_every_catalog_move() {
+    let path = format!("{}/docs/script-language.md", env!("CARGO_MANIFEST_DIR"));
+    let guide = std::fs::read_to_string(&path).expect("docs/script-language.md");
+    for style in StyleRegistry::builtin().styles() {
+        for name in style.primitives.iter().map(|p| &p.name).chain(style.routines.iter().map(|r| &r.name)) {
+            assert!(guide.contains(name.as_str()), "{name} of {} is not in the guide", style.name);
+        }
+        for r in &style.routines {
+            assert!(guide.contains(&r.body), "the body of {} in the guide differs from the catalog", r.name);
+        }
+    }
+}

@@ -523,3 +523,77 @@ fn sorted(moves: Vec<PlannedMove>) -> Vec<PlannedMove> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plan(text: &str) -> DancePlan {
+        let celtic = StyleCatalog::celtic();
+        let mut r = DanceResolver::new(&celtic, None, Vec::new(), ResolveOptions::default());
+        let plan = r.resolve("t.dance", text);
+        assert!(r.diagnostics.is_empty(), "{:?}", r.diagnostics);
+        plan
+    }
+
+    fn timeline(plan: &DancePlan) -> Vec<(&str, f64, f64, usize)> {
+        plan.segments[0].moves.iter().map(|m| (m.name.as_str(), m.start, m.end, m.main)).collect()
+    }
+
+    #[test]
+    fn a_sub_movement_goes_with_each_performance_of_its_main_movement() {
+        let p = plan("STEPFORWARD 2;\n(^HOP);\nWAIT;");
+        assert_eq!(
+            timeline(&p),
+            vec![
+                ("STEPFORWARD", 0.0, 0.5, 0),
+                ("HOP", 0.125, 0.5, 0),
+                ("STEPFORWARD", 0.5, 1.0, 2),
+                ("HOP", 0.625, 1.0, 2),
+                ("WAIT", 1.0, 1.5, 4),
+            ]
+        );
+        assert_eq!(p.segments[0].length, 1.5);
+        assert_eq!(p.segments[0].moves[0].part, Some(PartRef::BackLeg), "STEPFORWARD goes to the back foot");
+    }
+
+    #[test]
+    fn rests_on_a_routine_touch_its_first_and_last_moves() {
+        let p = plan("^JUMPBACK^;");
+        assert_eq!(
+            timeline(&p),
+            vec![("LIFTLEG", 0.125, 0.5, 0), ("DROPLEGBEHIND", 0.5, 0.875, 1), ("HOPFORWARD", 0.5, 0.875, 1)]
+        );
+        let origins: Vec<usize> = p.segments[0].moves.iter().map(|m| m.origin.len()).collect();
+        assert_eq!(origins, vec![2, 2, 2], "the script line, then the routine's body");
+        assert_eq!(p.segments[0].moves[0].origin[1].file, "celtic/JUMPBACK");
+    }
+
+    #[test]
+    fn a_sub_movement_longer_than_its_main_overhangs_without_taking_time() {
+        let p = plan("LIFTLEG: LeftLeg;\n(HOP 3);\nWAIT;");
+        let wait = p.segments[0].moves.iter().find(|m| m.name == "WAIT").expect("WAIT");
+        assert_eq!(wait.slot_start, 0.5);
+        assert_eq!(p.segments[0].length, 1.5, "the segment lasts to the last hop");
+    }
+
+    #[test]
+    fn segments_start_where_their_start_says() {
+        let p = plan("HOP;\nSTART 25\nTURN: Right 2;");
+        assert_eq!(p.segments.len(), 2);
+        assert_eq!((p.segments[0].start_frame, p.segments[1].start_frame), (None, Some(25)));
+        assert_eq!(p.segments[1].origin.as_ref().map(|o| o.line), Some(2));
+        let turn = TurnSpec { direction: TurnDirection::Right, quarters: 2 };
+        assert!(p.segments[1].moves.iter().all(|m| m.turn == Some(turn)));
+    }
+
+    #[test]
+    fn user_routines_come_before_builtins_of_the_same_name() {
+        let celtic = StyleCatalog::celtic();
+        let user = UserRoutine { name: "CUT".into(), path: "cut.dance".into(), text: "HOP; HOP; HOP;".into() };
+        let mut r = DanceResolver::new(&celtic, None, [user], ResolveOptions::default());
+        let plan = r.resolve("t.dance", "CUT 2;");
+        assert_eq!(plan.segments[0].length, 3.0);
+        assert!(plan.segments[0].moves.iter().all(|m| m.name == "HOP"));
+    }
+}
