@@ -134,6 +134,8 @@ fn warnings_for_suspicious_sequence_scripts() {
     only(&dance("START 0\nHOP;"), Warning, 1, 1, "frames count from 1: START 0 is read as START 1");
     only(&dance("START 1\nSTART 30\nHOP;"), Warning, 1, 1, "START with no movements after it");
     only(&dance("TURN: Left 0;"), Warning, 1, 1, "TURN of 0 quarter turns does not turn");
+    only(&dance("# nothing\n;"), Warning, 1, 1, "this dance has no movements");
+    only(&dance(""), Warning, 1, 1, "this dance has no movements");
 }
 
 #[test]
@@ -175,6 +177,7 @@ fn routine_files_ignore_start() {
 #[test]
 fn master_script_errors() {
     let a = [("a.dance", "HOP;")];
+    only(&troupe("  # empty\n", &a), Warning, 1, 1, "this master script declares no CHARACTER");
     only(&troupe("HOP;", &a), Error, 1, 1, "expected CHARACTER or MAPPING, found `HOP`");
     only(&troupe("CHARACTER x;", &a), Error, 1, 11, "expected a character number after CHARACTER, found `x`");
     only(

@@ -122,6 +122,13 @@ impl<'a> Lexer<'a> {
         Token { kind, span: Span::new(start, self.pos) }
     }
 
+    /// Moves to byte `pos` (the end of a token already lexed by [`Lexer::peek`]).
+    pub fn seek(&mut self, pos: usize) {
+        if self.source.is_char_boundary(pos) {
+            self.pos = pos.min(self.source.len());
+        }
+    }
+
     /// Reads a scene name: everything up to whitespace, `,`, `;`, brackets, `#` or `^`.
     /// `None` (nothing consumed) when the next character already ends it.
     pub fn scene_name(&mut self) -> Option<Span> {

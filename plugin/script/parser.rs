@@ -1,5 +1,7 @@
 //! What the three parsers share: a token cursor that collects diagnostics.
 
+use std::cell::Cell;
+
 use super::ast::Spanned;
 use super::diagnostic::{Diagnostic, SourceFile, Span};
 use super::lexer::{Lexer, Token, TokenKind};
@@ -8,7 +10,11 @@ use super::lexer::{Lexer, Token, TokenKind};
 pub const MAX_NUMBER: u32 = 1_000_000_000;
 
 pub struct Parser<'a> {
+    /// Positioned before [`Parser::peek`]'s token: consuming goes through the parser, which keeps
+    /// the lookahead in step.
     pub lexer: Lexer<'a>,
+    /// The next token, once looked at (each token is lexed once).
+    peeked: Cell<Option<Token>>,
     pub file: SourceFile<'a>,
     pub diagnostics: Vec<Diagnostic>,
     /// End of the last token consumed.
@@ -27,15 +33,32 @@ pub fn describe(kind: TokenKind, text: &str) -> String {
 
 impl<'a> Parser<'a> {
     pub fn new(file_name: &'a str, text: &'a str) -> Self {
-        Self { lexer: Lexer::new(text), file: SourceFile::new(file_name, text), diagnostics: Vec::new(), prev_end: 0 }
+        Self {
+            lexer: Lexer::new(text),
+            file: SourceFile::new(file_name, text),
+            diagnostics: Vec::new(),
+            prev_end: 0,
+            peeked: Cell::new(None),
+        }
     }
 
     pub fn peek(&self) -> Token {
-        self.lexer.peek()
+        if let Some(t) = self.peeked.get() {
+            return t;
+        }
+        let t = self.lexer.peek();
+        self.peeked.set(Some(t));
+        t
     }
 
     pub fn next(&mut self) -> Token {
-        let t = self.lexer.next_token();
+        let t = match self.peeked.take() {
+            Some(t) => {
+                self.lexer.seek(t.span.end);
+                t
+            }
+            None => self.lexer.next_token(),
+        };
         self.prev_end = t.span.end;
         t
     }
@@ -88,6 +111,7 @@ impl<'a> Parser<'a> {
 
     /// A scene name (may contain `:`), or "expected …".
     pub fn scene_name(&mut self, what: &str) -> Option<Spanned<String>> {
+        self.peeked.set(None);
         match self.lexer.scene_name() {
             Some(span) => {
                 self.prev_end = span.end;
@@ -122,6 +146,7 @@ impl<'a> Parser<'a> {
 
     /// Skips to just past the next `;` after an error.
     pub fn recover(&mut self) {
+        self.peeked.set(None);
         self.lexer.skip_past_semicolon();
     }
 }

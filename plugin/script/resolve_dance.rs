@@ -154,6 +154,9 @@ impl<'a> DanceResolver<'a> {
             }
         }
         flush(self, current);
+        if segments.iter().all(|s| s.moves.is_empty()) && !self.diagnostics.iter().any(|d| d.file == file) {
+            self.diagnostics.push(src.warning(Default::default(), "this dance has no movements"));
+        }
         DancePlan { file: file.to_string(), segments }
     }
 

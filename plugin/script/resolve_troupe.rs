@@ -113,6 +113,9 @@ pub fn resolve_troupe(
         character.dance = resolved[&key].clone();
         characters.push(character);
     }
+    if ast.characters.is_empty() && !diagnostics.iter().any(|d| d.file == file) {
+        diagnostics.push(src.warning(Default::default(), "this master script declares no CHARACTER"));
+    }
     for resolver in resolvers.into_values() {
         diagnostics.extend(resolver.diagnostics);
     }
