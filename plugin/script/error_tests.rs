@@ -41,6 +41,8 @@ fn syntax_errors_in_sequence_scripts() {
     only(&dance("HOP\nWAIT;"), Error, 1, 4, "missing `;` at the end of the statement");
     only(&dance("HOP HOP;"), Error, 1, 5, "expected `;`, found `HOP`");
     only(&dance("HOP 99999999999;"), Error, 1, 5, "99999999999 is too large (at most 1000000000)");
+    let huge = "9".repeat(30);
+    only(&dance(&format!("HOP {huge};")), Error, 1, 5, &format!("{huge} is too large (at most 1000000000)"));
     only(&dance("HOP 2.5;"), Error, 1, 5, "expected a whole number, found `2.5`");
     only(&dance("START\nWAIT;"), Error, 2, 1, "expected a frame number after START, found `WAIT`");
     only(&dance("@HOP;"), Error, 1, 1, "expected a move, `(` or START, found the character `@`");

@@ -96,12 +96,12 @@ impl<'a> Parser<'a> {
         let text = self.text(t);
         match text.parse::<u64>() {
             Ok(n) if n <= u64::from(MAX_NUMBER) => Some(Spanned::new(n as u32, t.span)),
-            Ok(_) => {
+            _ if text.bytes().all(|b| b.is_ascii_digit()) => {
                 let d = self.file.error(t.span, format!("{text} is too large (at most {MAX_NUMBER})"));
                 self.diagnostics.push(d);
                 None
             }
-            Err(_) => {
+            _ => {
                 let d = self.file.error(t.span, format!("expected a whole number, found `{text}`")).with_expected(what);
                 self.diagnostics.push(d);
                 None
