@@ -20,15 +20,15 @@ pub struct PlacedSegment {
 }
 
 /// Places every segment of `plan`. `frame_to_beat` turns a START frame (1 = time 0) into a beat:
-/// with a beat map, `|f| map.beat_at((f - 1) as f64 / fps)`. The first segment without START
-/// begins at beat 0. Warns (at the START) where a segment cuts the one before it.
+/// with a beat map, `|f| map.beat_at((f - 1) as f64 / fps)`. Moves before the first START begin
+/// at frame 1, like `START 1`. Warns (at the START) where a segment cuts the one before it.
 pub fn place_segments(plan: &DancePlan, frame_to_beat: &dyn Fn(u32) -> f64) -> (Vec<PlacedSegment>, Vec<Diagnostic>) {
     let mut placed: Vec<PlacedSegment> = Vec::new();
     let mut diagnostics = Vec::new();
     for seg in &plan.segments {
         let start = match seg.start_frame {
             Some(frame) => frame_to_beat(frame),
-            None => placed.last().map_or(0.0, |p| p.end),
+            None => placed.last().map_or_else(|| frame_to_beat(1), |p| p.end),
         };
         if let Some(prev) = placed.last_mut()
             && start < prev.end - SAME_BEAT
