@@ -3,9 +3,9 @@
 //!
 //! The thesis takes the maximum of each window's |autocorrelation| (through
 //! the power spectrum). That maximum is always lag 0, the window's energy
-//! (`|r[k]| ≤ r[0]` by Cauchy–Schwarz), so it is computed here directly from a
-//! running sum of squares — the same number without an FFT — which lets the
-//! window slide at the animation rate (≥ 30 Hz) instead of jumping a second.
+//! (`|r[k]| ≤ r[0]` by Cauchy–Schwarz), so it is computed here directly as a sum of
+//! squares — the same number without an FFT — which lets the window slide at
+//! the animation rate (≥ 30 Hz) instead of jumping a second.
 //! The thesis also lists each window's *minimum* |autocorrelation|; that is a
 //! near-zero crossing in every window of real audio and says nothing about
 //! loudness, so the softest positions here are the windows of least energy.
@@ -47,24 +47,39 @@ pub fn extract(samples: &[f32], sample_rate: f64, rate: f64) -> Dynamics {
 }
 
 /// Mean power in dB of the 1 s window centred on each of `count` times `i / rate`.
+/// The song is summed in blocks of `1 / rate` seconds first (a few floats per
+/// second, so an hour of audio needs no second copy), and each window adds up
+/// the blocks it covers.
 fn window_energy_db(samples: &[f32], sample_rate: f64, rate: f64, count: usize) -> Vec<f32> {
-    let mut prefix = Vec::with_capacity(samples.len() + 1);
-    prefix.push(0.0f64);
-    let mut sum = 0.0f64;
-    for &s in samples {
-        sum += f64::from(s) * f64::from(s);
-        prefix.push(sum);
+    let block_of = |n: usize| ((n as f64 * rate / sample_rate) as usize).min(count - 1);
+    let mut energy = vec![0.0f64; count];
+    let mut length = vec![0usize; count];
+    for (n, &s) in samples.iter().enumerate() {
+        let b = block_of(n);
+        energy[b] += f64::from(s) * f64::from(s);
+        length[b] += 1;
     }
-    let half = (WINDOW_S * sample_rate / 2.0) as usize;
+    let mut prefix_energy = Vec::with_capacity(count + 1);
+    let mut prefix_length = Vec::with_capacity(count + 1);
+    let (mut e, mut l) = (0.0f64, 0usize);
+    prefix_energy.push(e);
+    prefix_length.push(l);
+    for (block_energy, block_length) in energy.iter().zip(&length) {
+        e += block_energy;
+        l += block_length;
+        prefix_energy.push(e);
+        prefix_length.push(l);
+    }
+    // Blocks on each side of the centre block: half a window.
+    let half = ((WINDOW_S * rate - 1.0) / 2.0).round().max(0.0) as usize;
     (0..count)
         .map(|i| {
-            let centre = ((i as f64 / rate) * sample_rate) as usize;
-            let lo = centre.saturating_sub(half).min(samples.len());
-            let hi = (centre + half).min(samples.len());
-            if hi <= lo {
+            let (lo, hi) = (i.saturating_sub(half), (i + half + 1).min(count));
+            let samples = prefix_length[hi] - prefix_length[lo];
+            if samples == 0 {
                 return FLOOR_DB;
             }
-            let power = (prefix[hi] - prefix[lo]) / (hi - lo) as f64;
+            let power = (prefix_energy[hi] - prefix_energy[lo]) / samples as f64;
             if power > 0.0 { ((10.0 * power.log10()) as f32).max(FLOOR_DB) } else { FLOOR_DB }
         })
         .collect()
