@@ -23,8 +23,8 @@ import midi_beats  # noqa: E402
 SOUNDFONT = '/usr/share/sounds/sf2/FluidR3_GM.sf2'
 DEFAULT_WADS = ['/usr/share/games/doom/freedoom1.wad', '/usr/share/games/doom/freedoom2.wad']
 
-# Chosen for variety: slow and fast, 3/4, 6/8 and changing meters, and tempo changes
-# (stepwise: E1M6, E3M9, AMPIE, STLKS2; ramps: E2M1, MESSAG; rubato: E2M9, READ_M).
+# Chosen for variety: slow and fast, 3/4, 6/8 and 7/4 meters, and tempo changes
+# (a step: E3M9; repeated ritardandos: MESSAG, READ_M; one ritardando: E2M1, E2M9).
 SONGS = [
     'freedoom1_D_E1M1', 'freedoom1_D_E1M2', 'freedoom1_D_E1M3', 'freedoom1_D_E1M6', 'freedoom1_D_E1M8',
     'freedoom1_D_E2M1', 'freedoom1_D_E2M7', 'freedoom1_D_E2M8', 'freedoom1_D_E2M9', 'freedoom1_D_E3M5',

@@ -3,11 +3,13 @@
 //! plus the tempo accuracies Acc1/Acc2 of Gouyon et al. (2006). Pure functions on
 //! beat times in seconds.
 
+mod bar_phase;
 mod continuity;
 mod f_measure;
 mod matching;
 mod tempo;
 
+pub use bar_phase::{BarAgreement, bar_agreement};
 pub use continuity::{Continuity, continuity};
 pub use f_measure::f_measure;
 pub use matching::count_matches;
