@@ -32,7 +32,7 @@ pub mod prelude {
         DynamicsMessage, MoveEnded, MoveStart, MoveStarted, Troupe,
     };
     pub use crate::song::{
-        AudioOutputMode, BeatSource, Song, SongClock, SongFinished, SongPlayback, SongPlayer, SongState,
+        AudioOutputMode, BeatMapReady, BeatSource, Song, SongClock, SongFinished, SongPlayback, SongPlayer, SongState,
     };
     pub use crate::{MusicDancePlugin, MusicDanceSettings, MusicDanceSystems};
 }

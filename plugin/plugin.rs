@@ -3,13 +3,13 @@
 use bevy::prelude::*;
 use bevy::transform::TransformSystems;
 
-use crate::analysis::BeatMap;
+use crate::analysis::{AnalysisSettings, BeatMap};
 use crate::character::{self, RigCache};
 use crate::dance::{
     self, BeatMessage, DanceScript, DanceScriptLoader, DanceStyles, DynamicsMessage, MoveEnded, MoveStarted,
     ScriptErrors, TimelineCache, Troupe, TroupeLoader,
 };
-use crate::song::{self, AudioOutput, AudioOutputMode, BeatMapLoader, Song, SongFinished, SongLoader};
+use crate::song::{self, AudioOutput, AudioOutputMode, BeatMapLoader, BeatMapReady, Song, SongFinished, SongLoader};
 
 /// Adds music-driven dance to an app.
 ///
@@ -30,6 +30,8 @@ pub struct MusicDancePlugin {
     pub start_frame_rate: f64,
     /// Which audio output to open.
     pub audio_output: AudioOutputMode,
+    /// How songs without a `.beats.ron` are analysed ([`BeatSource::Auto`](crate::song::BeatSource::Auto)).
+    pub analysis: AnalysisSettings,
     /// Give every [`Dancer`](crate::dance::Dancer) without a
     /// [`CustomCharacter`](crate::character::CustomCharacter) the built-in skeleton.
     pub spawn_builtin_character: bool,
@@ -41,6 +43,7 @@ impl Default for MusicDancePlugin {
             latency: 0.0,
             start_frame_rate: 24.0,
             audio_output: AudioOutputMode::Auto,
+            analysis: AnalysisSettings::default(),
             spawn_builtin_character: true,
         }
     }
@@ -52,12 +55,14 @@ impl Default for MusicDancePlugin {
 pub struct MusicDanceSettings {
     pub latency: f64,
     pub start_frame_rate: f64,
+    pub analysis: AnalysisSettings,
 }
 
 /// The plugin's system sets, in the order they run each frame:
 ///
 /// 1. [`MusicDanceSystems::Clock`] (`PreUpdate`): advance the silent output,
-///    start loaded songs, apply pause/seek requests, update every
+///    start loaded songs, start and collect beat-map tasks (sidecar file or
+///    analysis), apply pause/seek requests, update every
 ///    [`SongClock`](crate::song::SongClock).
 /// 2. [`MusicDanceSystems::Beats`] (`PreUpdate`): [`BeatMessage`]s and
 ///    [`DynamicsMessage`]s for what the clocks passed.
@@ -79,55 +84,73 @@ pub enum MusicDanceSystems {
 
 impl Plugin for MusicDancePlugin {
     fn build(&self, app: &mut App) {
-        app.insert_resource(MusicDanceSettings { latency: self.latency, start_frame_rate: self.start_frame_rate })
-            .insert_resource(AudioOutput::open(self.audio_output))
-            .init_resource::<DanceStyles>()
-            .init_resource::<TimelineCache>()
-            .init_resource::<ScriptErrors>()
-            .init_resource::<RigCache>()
-            .init_asset::<Song>()
-            .init_asset_loader::<SongLoader>()
-            .init_asset::<BeatMap>()
-            .init_asset_loader::<BeatMapLoader>()
-            .init_asset::<Troupe>()
-            .init_asset_loader::<TroupeLoader>()
-            .init_asset::<DanceScript>()
-            .init_asset_loader::<DanceScriptLoader>()
-            .add_message::<SongFinished>()
-            .add_message::<BeatMessage>()
-            .add_message::<DynamicsMessage>()
-            .add_message::<MoveStarted>()
-            .add_message::<MoveEnded>()
-            .configure_sets(PreUpdate, (MusicDanceSystems::Clock, MusicDanceSystems::Beats).chain())
-            .configure_sets(
-                PostUpdate,
-                (MusicDanceSystems::Choreography, MusicDanceSystems::Pose).chain().before(TransformSystems::Propagate),
-            )
-            .add_systems(
-                PreUpdate,
+        app.insert_resource(MusicDanceSettings {
+            latency: self.latency,
+            start_frame_rate: self.start_frame_rate,
+            analysis: self.analysis.clone(),
+        })
+        .insert_resource(AudioOutput::open(self.audio_output))
+        .init_resource::<DanceStyles>()
+        .init_resource::<TimelineCache>()
+        .init_resource::<ScriptErrors>()
+        .init_resource::<RigCache>()
+        .init_asset::<Song>()
+        .init_asset_loader::<SongLoader>()
+        .init_asset::<BeatMap>()
+        .init_asset_loader::<BeatMapLoader>()
+        .init_asset::<Troupe>()
+        .init_asset_loader::<TroupeLoader>()
+        .init_asset::<DanceScript>()
+        .init_asset_loader::<DanceScriptLoader>()
+        .add_message::<SongFinished>()
+        .add_message::<BeatMapReady>()
+        .add_message::<BeatMessage>()
+        .add_message::<DynamicsMessage>()
+        .add_message::<MoveStarted>()
+        .add_message::<MoveEnded>()
+        .configure_sets(PreUpdate, (MusicDanceSystems::Clock, MusicDanceSystems::Beats).chain())
+        .configure_sets(
+            PostUpdate,
+            (MusicDanceSystems::Choreography, MusicDanceSystems::Pose).chain().before(TransformSystems::Propagate),
+        )
+        .add_systems(
+            PreUpdate,
+            (
                 (
-                    (song::systems::advance_silent_output, song::systems::start_songs, song::systems::update_clocks)
-                        .chain()
-                        .in_set(MusicDanceSystems::Clock),
-                    dance::send_beat_messages.in_set(MusicDanceSystems::Beats),
-                ),
-            )
-            .add_systems(
-                PostUpdate,
+                    song::systems::advance_silent_output,
+                    song::systems::start_songs,
+                    song::start_beat_map_tasks,
+                    song::finish_beat_map_tasks,
+                    song::systems::update_clocks,
+                )
+                    .chain()
+                    .in_set(MusicDanceSystems::Clock),
+                dance::send_beat_messages.in_set(MusicDanceSystems::Beats),
+            ),
+        )
+        .add_systems(
+            PostUpdate,
+            (
                 (
-                    (
-                        dance::collect_script_errors,
-                        dance::forget_changed_scripts,
-                        dance::assign_timelines.run_if(dance::timelines_may_change),
-                        dance::advance_dancers,
-                    )
-                        .chain()
-                        .in_set(MusicDanceSystems::Choreography),
-                    (dance::solve_poses, dance::write_joint_transforms).chain().in_set(MusicDanceSystems::Pose),
-                ),
-            );
+                    dance::collect_script_errors,
+                    dance::forget_changed_scripts,
+                    dance::assign_timelines.run_if(dance::timelines_may_change),
+                    dance::advance_dancers,
+                )
+                    .chain()
+                    .in_set(MusicDanceSystems::Choreography),
+                (dance::solve_poses, dance::write_joint_transforms).chain().in_set(MusicDanceSystems::Pose),
+            ),
+        );
         if self.spawn_builtin_character {
             app.add_systems(PostUpdate, character::spawn_builtin_characters.before(MusicDanceSystems::Choreography));
+            #[cfg(feature = "render")]
+            app.add_systems(
+                PostUpdate,
+                character::add_character_visuals
+                    .after(character::spawn_builtin_characters)
+                    .before(MusicDanceSystems::Choreography),
+            );
         }
     }
 }

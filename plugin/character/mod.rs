@@ -1,7 +1,14 @@
 //! The built-in procedural character: a joint entity per joint of the motion
 //! layer's skeleton, named as in the skeleton data, posed by the dance systems.
+//! With the `render` feature each bone also gets a mesh.
 
 mod spawn;
+#[cfg(feature = "render")]
+mod visuals;
 
 pub(crate) use spawn::spawn_builtin_characters;
 pub use spawn::{CustomCharacter, RigCache};
+#[cfg(feature = "render")]
+pub use visuals::CharacterLook;
+#[cfg(feature = "render")]
+pub(crate) use visuals::add_character_visuals;

@@ -1,12 +1,15 @@
 //! Songs: the asset, the audio output, the song entity and its clock.
 
 mod asset;
+mod auto_beats;
 mod beat_map_asset;
 mod output;
 mod player;
 pub(crate) mod systems;
 
 pub use asset::{Song, SongLoadError, SongLoader};
+pub use auto_beats::{BeatMapOrigin, BeatMapReady};
+pub(crate) use auto_beats::{finish_beat_map_tasks, start_beat_map_tasks};
 pub use beat_map_asset::{BeatMapLoadError, BeatMapLoader};
 pub use output::{AudioOutput, AudioOutputMode, SILENT_BUFFER_FRAMES, SILENT_SAMPLE_RATE};
 pub use player::{BeatSource, SongClock, SongFinished, SongPlayback, SongPlayer, SongState};

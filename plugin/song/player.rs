@@ -12,8 +12,11 @@ use crate::clock::ClockEstimator;
 /// # use bevy::prelude::*;
 /// # use bevy_music_dance::prelude::*;
 /// fn start(mut commands: Commands, assets: Res<AssetServer>) {
-///     commands.spawn(SongPlayer::new(assets.load("music/reel.wav"))
-///         .with_beats(BeatSource::Map(assets.load("music/reel.beats.ron"))));
+///     // Beats from music/reel.beats.ron if it exists, else from analysing the song.
+///     commands.spawn(SongPlayer::new(assets.load("music/reel.wav")));
+///     // Or a known tempo, no analysis:
+///     commands.spawn(SongPlayer::new(assets.load("music/loop.ogg"))
+///         .with_beats(BeatSource::Tempo { bpm: 120.0, first_beat: 0.0, beats_per_bar: 4 }));
 /// }
 /// ```
 #[derive(Component, Clone, Debug)]
@@ -24,8 +27,9 @@ pub struct SongPlayer {
 }
 
 impl SongPlayer {
+    /// Plays `song` with [`BeatSource::Auto`]: its `.beats.ron` if there is one, else analysis.
     pub fn new(song: Handle<Song>) -> Self {
-        Self { song, beats: BeatSource::None }
+        Self { song, beats: BeatSource::Auto }
     }
 
     pub fn with_beats(mut self, beats: BeatSource) -> Self {
@@ -37,8 +41,14 @@ impl SongPlayer {
 /// Where a song's beat grid comes from.
 #[derive(Clone, Debug, Default)]
 pub enum BeatSource {
-    /// No grid: the clock gives seconds only.
+    /// The `.beats.ron` file beside the song (`music/reel.wav` → `music/reel.beats.ron`)
+    /// if there is one, else the song is analysed on the async compute pool with the
+    /// plugin's [`analysis`](crate::MusicDancePlugin::analysis) settings. Either way it
+    /// becomes a [`BeatSource::Map`], announced by a
+    /// [`BeatMapReady`](crate::song::BeatMapReady) message.
     #[default]
+    Auto,
+    /// No grid: the clock gives seconds only.
     None,
     /// A beat map asset (a `.beats.ron` file, or one the game built).
     Map(Handle<BeatMap>),

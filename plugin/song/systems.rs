@@ -93,7 +93,7 @@ pub(crate) fn update_clocks(
         clock.previous_seconds = clock.seconds;
         clock.seconds = estimate - settings.latency;
         clock.beats = match &player.beats {
-            BeatSource::None => None,
+            BeatSource::None | BeatSource::Auto => None,
             BeatSource::Map(handle) => beat_maps.get(handle).map(|map| map.beat_at(clock.seconds)),
             BeatSource::Tempo { .. } => None,
         };

@@ -2,6 +2,7 @@
 //! server on the project's `assets/` folder, the silent kira backend stepped by
 //! a manual clock. One test binary, since each binary links bevy.
 
+mod auto_beats;
 mod clock;
 mod dancers;
 mod hot_reload;
