@@ -2,6 +2,8 @@
 //! before the previous segment ends cuts that segment there), each script line's start and end,
 //! and a sync report comparing several dancers line by line.
 
+use std::collections::HashMap;
+
 use super::diagnostic::{Diagnostic, Severity};
 use super::plan::DancePlan;
 
@@ -64,6 +66,7 @@ pub struct LineSpan {
 /// occupy (slot boundaries). Moves cut off by a later START are left out.
 pub fn line_spans(plan: &DancePlan, placed: &[PlacedSegment]) -> Vec<LineSpan> {
     let mut spans: Vec<LineSpan> = Vec::new();
+    let mut index: HashMap<(&str, u32), usize> = HashMap::new();
     for (seg, at) in plan.segments.iter().zip(placed) {
         for m in &seg.moves {
             let (start, end) = (at.start + m.slot_start, at.start + m.slot_end);
@@ -71,12 +74,15 @@ pub fn line_spans(plan: &DancePlan, placed: &[PlacedSegment]) -> Vec<LineSpan> {
                 continue;
             }
             let Some(origin) = m.origin.first() else { continue };
-            match spans.iter_mut().rev().find(|s| s.line == origin.line && s.file == origin.file) {
-                Some(span) => {
-                    span.start = span.start.min(start);
-                    span.end = span.end.max(end);
+            match index.get(&(origin.file.as_str(), origin.line)) {
+                Some(&i) => {
+                    spans[i].start = spans[i].start.min(start);
+                    spans[i].end = spans[i].end.max(end);
                 }
-                None => spans.push(LineSpan { file: origin.file.clone(), line: origin.line, start, end }),
+                None => {
+                    index.insert((origin.file.as_str(), origin.line), spans.len());
+                    spans.push(LineSpan { file: origin.file.clone(), line: origin.line, start, end });
+                }
             }
         }
     }
@@ -119,9 +125,20 @@ pub fn sync_report(dancers: &[Vec<LineSpan>]) -> SyncReport {
             SyncRow { row, ends, in_sync }
         })
         .collect();
-    let mut common_ends: Vec<f64> = dancers.first().map(|d| d.iter().map(|s| s.end).collect()).unwrap_or_default();
-    common_ends.retain(|&b| dancers.iter().all(|d| d.iter().any(|s| (s.end - b).abs() < SAME_BEAT)));
-    common_ends.sort_by(f64::total_cmp);
+    let sorted_ends: Vec<Vec<f64>> = dancers
+        .iter()
+        .map(|d| {
+            let mut ends: Vec<f64> = d.iter().map(|s| s.end).collect();
+            ends.sort_by(f64::total_cmp);
+            ends
+        })
+        .collect();
+    let has_end = |ends: &[f64], b: f64| {
+        let i = ends.partition_point(|&e| e < b - SAME_BEAT);
+        ends.get(i).is_some_and(|&e| (e - b).abs() < SAME_BEAT)
+    };
+    let mut common_ends: Vec<f64> = sorted_ends.first().cloned().unwrap_or_default();
+    common_ends.retain(|&b| sorted_ends.iter().all(|ends| has_end(ends, b)));
     common_ends.dedup_by(|a, b| (*a - *b).abs() < SAME_BEAT);
     let totals = dancers.iter().map(|d| d.iter().map(|s| s.end).fold(0.0, f64::max)).collect();
     SyncReport { rows, common_ends, totals }
