@@ -270,6 +270,7 @@ fn initial_state(settings: &CompileSettings, dims: &BodyDims) -> (FootState, Tra
         jumps: Track::new((0.0, 0.0)),
         facing: Track::new(facing),
         twist: Track::new(0.0),
+        offsets: Default::default(),
     };
     let state = FootState {
         front: settings.front,

@@ -3,6 +3,7 @@
 
 mod compile;
 mod foot_state;
+pub mod groove;
 pub mod primitives;
 pub mod style;
 mod timeline;
@@ -12,5 +13,6 @@ mod tests;
 
 pub use compile::{CompileSettings, CompiledCharacter, Warning, compile, compile_troupe};
 pub use foot_state::{FootState, PlantedFoot};
+pub use groove::{GrooveSettings, GrooveTimeline, compile_groove};
 pub use primitives::{LegRule, MoveContext, PrimitiveMotion, PrimitiveRegistry, Tracks};
 pub use timeline::{TimedMove, Timeline};

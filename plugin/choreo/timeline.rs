@@ -101,6 +101,7 @@ impl Timeline {
         out.head = Default::default();
         out.left_ear = Default::default();
         out.right_ear = Default::default();
+        self.tracks.offsets.apply(t, out, d);
     }
 
     /// When the last move ends, seconds (0 for an empty dance).

@@ -5,6 +5,7 @@ pub mod controls;
 pub mod curve;
 pub mod dims;
 pub mod ik;
+pub mod offset;
 pub mod rig;
 pub mod skeleton;
 pub mod track;

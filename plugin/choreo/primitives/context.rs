@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::choreo::foot_state::FootState;
 use crate::motion::curve::Progress;
+use crate::motion::offset::OffsetTracks;
 use crate::motion::track::{FootKey, FootMotion, JumpMotion, ScalarMotion, Track};
 use crate::motion::{BodyDims, FootControl, Side};
 use crate::script::TurnSpec;
@@ -26,6 +27,9 @@ pub struct Tracks {
     pub facing: Track<ScalarMotion>,
     /// The torso's twist relative to the facing.
     pub twist: Track<ScalarMotion>,
+    /// Offsets on named controls added on top (the hip-hop primitives); none for Celtic.
+    #[serde(default)]
+    pub offsets: OffsetTracks,
 }
 
 /// The context one primitive is applied in.

@@ -3,6 +3,7 @@
 
 pub mod celtic;
 mod context;
+pub mod hiphop;
 
 use std::collections::HashMap;
 use std::sync::Arc;
