@@ -9,17 +9,23 @@
 //! with the [`song`], [`dance`] and [`character`] modules.
 
 pub mod analysis;
+mod asset_file;
 pub mod audio;
 pub mod character;
 pub mod choreo;
 pub mod clock;
 pub mod dance;
 pub mod motion;
+#[cfg(feature = "panel")]
+mod panel;
 mod plugin;
 pub mod script;
 pub mod song;
 pub mod synth;
 
+#[cfg(feature = "panel")]
+pub use panel::MusicDancePanelPlugin;
+pub use asset_file::AssetReadError;
 pub use plugin::{MusicDancePlugin, MusicDanceSettings, MusicDanceSystems};
 
 /// Everything a game needs to get started.

@@ -11,6 +11,7 @@ use bevy::asset::{AssetLoader, LoadContext};
 use bevy::prelude::*;
 
 use super::DanceStyles;
+use crate::asset_file::{AssetReadError, read_asset_file};
 use crate::choreo::style::StyleRegistry;
 use crate::script::{
     DancePlan, MappingEntry, MemorySource, ResolveOptions, Resolved, TroupePlan, parse_troupe, resolve_dance,
@@ -35,8 +36,10 @@ pub struct DanceScript {
 /// A script that did not resolve: every error, rendered with file, line, column and caret.
 #[derive(Debug, thiserror::Error)]
 pub enum ScriptLoadError {
-    #[error("cannot read script '{file}': {reason}")]
-    Read { file: String, reason: String },
+    #[error(transparent)]
+    Read(#[from] AssetReadError),
+    #[error("script '{file}' is not UTF-8 text: {source}")]
+    NotText { file: String, source: std::string::FromUtf8Error },
     #[error("{rendered}")]
     Invalid { file: String, rendered: String },
 }
@@ -66,11 +69,13 @@ impl FromWorld for DanceScriptLoader {
     }
 }
 
-async fn read_text(reader: &mut dyn Reader, file: &str) -> Result<String, ScriptLoadError> {
-    let mut bytes = Vec::new();
-    let read = |reason: String| ScriptLoadError::Read { file: file.to_owned(), reason };
-    reader.read_to_end(&mut bytes).await.map_err(|e| read(e.to_string()))?;
-    String::from_utf8(bytes).map_err(|e| read(format!("not UTF-8 text: {e}")))
+/// The script's path and text.
+async fn read_script(reader: &mut dyn Reader, context: &LoadContext<'_>) -> Result<(String, String), ScriptLoadError> {
+    let file = read_asset_file(reader, context).await?;
+    match String::from_utf8(file.bytes) {
+        Ok(text) => Ok((file.path, text)),
+        Err(source) => Err(ScriptLoadError::NotText { file: file.path, source }),
+    }
 }
 
 /// Splits a resolution into its value and rendered warnings, or the rendered errors.
@@ -100,8 +105,7 @@ impl AssetLoader for TroupeLoader {
         _: &(),
         context: &mut LoadContext<'_>,
     ) -> Result<Troupe, Self::Error> {
-        let file = context.path().path().to_string_lossy().replace('\\', "/");
-        let text = read_text(reader, &file).await?;
+        let (file, text) = read_script(reader, context).await?;
         // Read every file the MAPPING may mean through the asset server, so each one is a
         // dependency that reloads this troupe when it changes.
         let (ast, _) = parse_troupe(&file, &text);
@@ -138,8 +142,7 @@ impl AssetLoader for DanceScriptLoader {
         _: &(),
         context: &mut LoadContext<'_>,
     ) -> Result<DanceScript, Self::Error> {
-        let file = context.path().path().to_string_lossy().replace('\\', "/");
-        let text = read_text(reader, &file).await?;
+        let (file, text) = read_script(reader, context).await?;
         let style = self
             .styles
             .get(crate::script::DEFAULT_STYLE)

@@ -8,6 +8,7 @@ use bevy::asset::{AssetLoader, LoadContext};
 use bevy::prelude::*;
 use kira::sound::static_sound::StaticSoundData;
 
+use crate::asset_file::{AssetReadError, read_asset_file};
 use crate::audio::{Audio, DecodeError, decode_song};
 
 /// A decoded song.
@@ -33,8 +34,8 @@ pub struct SongLoader;
 /// Why a song did not load.
 #[derive(Debug, thiserror::Error)]
 pub enum SongLoadError {
-    #[error("cannot read song '{file}': {source}")]
-    Io { file: String, source: std::io::Error },
+    #[error(transparent)]
+    Read(#[from] AssetReadError),
     #[error(transparent)]
     Decode(#[from] DecodeError),
 }
@@ -50,10 +51,8 @@ impl AssetLoader for SongLoader {
         _: &(),
         context: &mut LoadContext<'_>,
     ) -> Result<Song, SongLoadError> {
-        let file = context.path().to_string();
-        let mut bytes = Vec::new();
-        reader.read_to_end(&mut bytes).await.map_err(|source| SongLoadError::Io { file: file.clone(), source })?;
-        let decoded = decode_song(&bytes, &file)?;
+        let file = read_asset_file(reader, context).await?;
+        let decoded = decode_song(&file.bytes, &file.path)?;
         Ok(Song { sound: decoded.sound, audio: Arc::new(decoded.audio) })
     }
 

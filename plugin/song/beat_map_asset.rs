@@ -8,6 +8,7 @@ use bevy::asset::{Asset, AssetLoader, LoadContext, UntypedAssetId, VisitAssetDep
 use bevy::reflect::TypePath;
 
 use crate::analysis::BeatMap;
+use crate::asset_file::{AssetReadError, read_asset_file};
 
 impl TypePath for BeatMap {
     fn type_path() -> &'static str {
@@ -32,8 +33,8 @@ pub struct BeatMapLoader;
 /// Why a beat map did not load.
 #[derive(Debug, thiserror::Error)]
 pub enum BeatMapLoadError {
-    #[error("cannot read beat map '{file}': {source}")]
-    Io { file: String, source: std::io::Error },
+    #[error(transparent)]
+    Read(#[from] AssetReadError),
     #[error("invalid beat map '{file}': {source}")]
     Ron { file: String, source: ron::error::SpannedError },
 }
@@ -49,10 +50,8 @@ impl AssetLoader for BeatMapLoader {
         _: &(),
         context: &mut LoadContext<'_>,
     ) -> Result<BeatMap, Self::Error> {
-        let file = context.path().to_string();
-        let mut bytes = Vec::new();
-        reader.read_to_end(&mut bytes).await.map_err(|source| BeatMapLoadError::Io { file: file.clone(), source })?;
-        ron::de::from_bytes(&bytes).map_err(|source| BeatMapLoadError::Ron { file, source })
+        let file = read_asset_file(reader, context).await?;
+        ron::de::from_bytes(&file.bytes).map_err(|source| BeatMapLoadError::Ron { file: file.path, source })
     }
 
     fn extensions(&self) -> &[&str] {
