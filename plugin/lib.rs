@@ -16,15 +16,11 @@ pub mod choreo;
 pub mod clock;
 pub mod dance;
 pub mod motion;
-#[cfg(feature = "panel")]
-mod panel;
 mod plugin;
 pub mod script;
 pub mod song;
 pub mod synth;
 
-#[cfg(feature = "panel")]
-pub use panel::MusicDancePanelPlugin;
 pub use asset_file::AssetReadError;
 pub use plugin::{MusicDancePlugin, MusicDanceSettings, MusicDanceSystems};
 
