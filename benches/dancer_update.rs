@@ -41,6 +41,19 @@ fn bench(c: &mut Criterion) {
             black_box(&controls);
         })
     });
+    // What the ECS needs: every joint's local transform.
+    group.bench_function("sample_and_local_ik_10k", |b| {
+        b.iter(|| {
+            frame += 1;
+            let now = frame as f64 / 60.0;
+            for ((c, pose), offset) in controls.iter_mut().zip(&mut poses).zip(&offsets) {
+                timeline.sample_into((now + offset) % end, c);
+                rig.solve_local_into(c, &mut pose.local);
+            }
+            black_box(&poses);
+        })
+    });
+    // Locals plus stage-space transforms (export, debugging).
     group.bench_function("sample_and_ik_10k", |b| {
         b.iter(|| {
             frame += 1;

@@ -364,7 +364,10 @@ mod tests {
 
     fn dance(moves: Vec<PlannedMove>) -> DancePlan {
         let length = moves.iter().map(|m| m.slot_end).fold(0.0, f64::max);
-        DancePlan { file: "x.dance".into(), segments: vec![Segment { start_frame: Some(1), moves, length, origin: None }] }
+        DancePlan {
+            file: "x.dance".into(),
+            segments: vec![Segment { start_frame: Some(1), moves, length, origin: None }],
+        }
     }
 
     fn run(plan: &DancePlan, beats: &BeatMap) -> (Timeline, Vec<Warning>) {

@@ -99,51 +99,71 @@ impl Rig {
         pose
     }
 
-    /// Solves into an existing pose with no allocation once `pose` is sized: root from the
-    /// `Locator`, pelvis and spine from `upperBodyGroup`, legs by two-bone IK to the foot
-    /// controls (knee pole along the toes, turned by `knee_out`), arms by two-bone IK to
-    /// the hand targets (elbows pointing back), head and ears from their controls. The
-    /// toes stay flat on the floor when the heel is raised.
+    /// Solves into an existing pose with no allocation once `pose` is sized: every joint's
+    /// local transform ([`Rig::solve_local_into`]) and from them the stage-space ones.
     pub fn solve_into(&self, controls: &Controls, pose: &mut Pose) {
         let n = self.skeleton.joints.len();
         pose.world.resize(n, JointTransform::IDENTITY);
         pose.local.resize(n, JointTransform::IDENTITY);
+        self.solve_local_into(controls, &mut pose.local);
+        for (i, joint) in self.skeleton.joints.iter().enumerate() {
+            pose.world[i] = match joint.parent {
+                Some(p) => pose.world[p].mul(&pose.local[i]),
+                None => pose.local[i],
+            };
+        }
+    }
+
+    /// Writes each joint's transform in its parent's frame (what entity `Transform`s
+    /// take) into `local`, indexed by [`JointId::index`]; a slice of the wrong length is
+    /// left as it is. Root from the `Locator`, pelvis and spine from `upperBodyGroup`, legs
+    /// by two-bone IK (solved in the pelvis frame) to the foot controls with the knee pole
+    /// along the toes turned by `knee_out`, arms by two-bone IK to the hand targets (elbows
+    /// pointing back), head and ears from their controls; the toes stay flat on the floor
+    /// when the heel is raised. The cheapest way to drive entities: no stage-space
+    /// transforms are computed.
+    pub fn solve_local_into(&self, controls: &Controls, local: &mut [JointTransform]) {
+        if local.len() != self.skeleton.joints.len() {
+            return;
+        }
         let joints = &self.skeleton.joints;
         let dims = &self.skeleton.dims;
         let offset = |j: JointId| joints[j.index()].rest_offset;
-        let mut place = |j: JointId, parent: Option<JointId>, l: JointTransform| place_joint(pose, j, parent, l);
         let at = |j: JointId, rotation: Quat| JointTransform { translation: offset(j), rotation };
+        let mut set = |j: JointId, t: JointTransform| local[j.index()] = t;
 
-        let root = JointTransform { translation: controls.locator.position, rotation: yaw_pitch(controls.locator.yaw, 0.0) };
-        place(JointId::Root, None, root);
-        let pelvis = JointTransform { translation: controls.upper_body.position, rotation: controls.upper_body.rotation() };
-        place(JointId::Pelvis, Some(JointId::Root), root.inverse().mul(&pelvis));
-        place(JointId::Spine, Some(JointId::Pelvis), at(JointId::Spine, Quat::IDENTITY));
-        place(JointId::Chest, Some(JointId::Spine), at(JointId::Chest, Quat::IDENTITY));
-        place(JointId::Neck, Some(JointId::Chest), at(JointId::Neck, Quat::IDENTITY));
-        place(JointId::Head, Some(JointId::Neck), at(JointId::Head, controls.head.rotation()));
-        place(JointId::LeftEar, Some(JointId::Head), at(JointId::LeftEar, controls.left_ear.rotation()));
-        place(JointId::RightEar, Some(JointId::Head), at(JointId::RightEar, controls.right_ear.rotation()));
+        let root =
+            JointTransform { translation: controls.locator.position, rotation: yaw_pitch(controls.locator.yaw, 0.0) };
+        let pelvis =
+            JointTransform { translation: controls.upper_body.position, rotation: controls.upper_body.rotation() };
+        set(JointId::Root, root);
+        set(JointId::Pelvis, root.inverse().mul(&pelvis));
+        for j in [JointId::Spine, JointId::Chest, JointId::Neck] {
+            set(j, at(j, Quat::IDENTITY));
+        }
+        set(JointId::Head, at(JointId::Head, controls.head.rotation()));
+        set(JointId::LeftEar, at(JointId::LeftEar, controls.left_ear.rotation()));
+        set(JointId::RightEar, at(JointId::RightEar, controls.right_ear.rotation()));
 
         for side in Side::BOTH {
             let hand = controls.arm(side).hand;
             let cached = &self.relaxed_arms[side.index()];
             let arm = if cached.hand == hand { *cached } else { solve_arm(&self.skeleton, side, hand) };
-            let [shoulder, elbow, wrist] = JointId::arm(side);
-            place(shoulder, Some(JointId::Chest), arm.joints[0]);
-            place(elbow, Some(shoulder), arm.joints[1]);
-            place(wrist, Some(elbow), arm.joints[2]);
+            for (j, t) in JointId::arm(side).into_iter().zip(arm.joints) {
+                set(j, t);
+            }
         }
 
+        // The legs in the pelvis's frame.
+        let to_pelvis = pelvis.inverse();
         for side in Side::BOTH {
             let [hip, knee, ankle, toes] = JointId::leg(side);
             let foot = controls.foot(side);
-            let pelvis_world = pose.world[JointId::Pelvis.index()];
-            let root = pelvis_world.point(offset(hip));
+            let root = offset(hip);
             let foot_rot = foot.rotation();
-            let target = foot.ankle_with(foot_rot, dims);
+            let target = to_pelvis.point(foot.ankle_with(foot_rot, dims));
             let toes_rot = yaw_pitch(foot.yaw, 0.0);
-            let forward = toes_rot * Vec3::Z;
+            let forward = to_pelvis.rotation * (toes_rot * Vec3::Z);
             let pole = if foot.knee_out == 0.0 {
                 forward
             } else {
@@ -153,23 +173,14 @@ impl Rig {
             let s = solve_two_bone(root, target, dims.thigh, dims.shin, pole);
             let thigh_rot = bone_rotation(root, s.mid, dims.thigh, pole);
             let shin_rot = bone_rotation(s.mid, s.end, dims.shin, pole);
-            let inverse_pelvis = pelvis_world.rotation.inverse();
-            let hip_local = JointTransform { translation: offset(hip), rotation: inverse_pelvis * thigh_rot };
-            place_joint(pose, hip, Some(JointId::Pelvis), hip_local);
-            place_joint(pose, knee, Some(hip), at(knee, thigh_rot.inverse() * shin_rot));
-            place_joint(pose, ankle, Some(knee), at(ankle, shin_rot.inverse() * foot_rot));
-            place_joint(pose, toes, Some(ankle), at(toes, foot_rot.inverse() * toes_rot));
+            let foot_in_pelvis = to_pelvis.rotation * foot_rot;
+            set(hip, at(hip, thigh_rot));
+            set(knee, at(knee, thigh_rot.inverse() * shin_rot));
+            set(ankle, at(ankle, shin_rot.inverse() * foot_in_pelvis));
+            // Toes flat: undo the heel raise.
+            set(toes, at(toes, yaw_pitch(0.0, -foot.pitch)));
         }
     }
-}
-
-/// Sets a joint's local transform and derives its world transform from its parent's.
-fn place_joint(pose: &mut Pose, joint: JointId, parent: Option<JointId>, local: JointTransform) {
-    pose.local[joint.index()] = local;
-    pose.world[joint.index()] = match parent {
-        Some(p) => pose.world[p.index()].mul(&local),
-        None => local,
-    };
 }
 
 /// Two-bone IK for an arm in the chest's frame: shoulder, elbow and wrist locals reaching
