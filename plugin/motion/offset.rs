@@ -283,7 +283,17 @@ pub fn swing(a: PoseOffset) -> Quat {
 
 /// The index of a control in [`ControlId::ALL`].
 pub fn control_index(id: ControlId) -> usize {
-    ControlId::ALL.iter().position(|&c| c == id).unwrap_or(0)
+    match id {
+        ControlId::Locator => 0,
+        ControlId::UpperBody => 1,
+        ControlId::LeftLeg => 2,
+        ControlId::RightLeg => 3,
+        ControlId::LeftArm => 4,
+        ControlId::RightArm => 5,
+        ControlId::Head => 6,
+        ControlId::LeftEar => 7,
+        ControlId::RightEar => 8,
+    }
 }
 
 /// Raises the heels of feet on the floor whose ankle the raised pelvis cannot reach, so the
@@ -318,6 +328,13 @@ fn rise_onto_toes(controls: &mut Controls, dims: &BodyDims) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn control_index_follows_the_order_of_all() {
+        for (i, c) in ControlId::ALL.into_iter().enumerate() {
+            assert_eq!(control_index(c), i);
+        }
+    }
 
     #[test]
     fn no_layers_change_nothing() {

@@ -92,6 +92,7 @@ struct Pending<'a> {
     interval: usize,
     attribute: MusicAttribute,
     inverted: bool,
+    /// Interval, mapping and move index: the script's order, for moves starting together.
     order: (usize, usize, usize),
     mv: &'a GrooveMove,
 }
@@ -243,13 +244,13 @@ impl<'a> Compiler<'a> {
             let to = interval.end_frame.map_or(self.beats.duration, |f| self.seconds_of_frame(f)).max(from);
             for (j, mapping) in interval.mappings.iter().enumerate() {
                 let occ = occurrences(mapping.attribute, self.beats, from, to);
-                let mut push = |o: &Occurrence, k: usize, m: usize, inverted: bool| {
+                let mut push = |o: &Occurrence, m: usize, inverted: bool| {
                     let mv = &mapping.moves[m];
                     let two = self.registry.get(&mv.name).is_some_and(|p| p.two_beats());
                     let (mid, end) = if two { (o.next, o.after) } else { (o.next, o.next) };
                     // A move is placed only where it ends inside its interval.
                     if end <= to + 1e-6 {
-                        let (start, attribute, order) = (o.start, mapping.attribute, (i, j, m * 100_000 + k));
+                        let (start, attribute, order) = (o.start, mapping.attribute, (i, j, m));
                         out.push(Pending {
                             start,
                             mid,
@@ -272,8 +273,8 @@ impl<'a> Compiler<'a> {
                     let mut noise = Noise::new(self.settings.seed ^ ((i as u64) << 40) ^ ((j as u64) << 20));
                     let runs = random_runs(occ.len(), mapping.moves.len(), &mut noise);
                     for (r, &(a, b, choice)) in runs.iter().enumerate() {
-                        for (k, o) in occ.iter().enumerate().take(b).skip(a) {
-                            push(o, k, choice, false);
+                        for o in &occ[a..b] {
+                            push(o, choice, false);
                         }
                         let mv = &mapping.moves[choice];
                         random.push(RandomPick {
@@ -300,7 +301,7 @@ impl<'a> Compiler<'a> {
                         }
                         // UPDOWNTYPE alternate: every second UPDOWN part moves in opposition.
                         let inverted = mv.name == "UPDOWN" && alternate_updown && rank("UPDOWN", m) % 2 == 1;
-                        push(o, k, m, inverted);
+                        push(o, m, inverted);
                     }
                 }
             }

@@ -355,3 +355,59 @@ fn updown_pairs_and_bad_input() {
     assert!(groove.timeline.sample(0.25).left_leg.position.y > 0.05);
     assert!(groove.timeline.sample(0.05).upper_body.position.y < groove.timeline.sample(0.0).upper_body.position.y);
 }
+
+#[test]
+fn every_major_primitive_on_every_control_stays_finite_and_smooth() {
+    let beats = song(3.0);
+    let parts = [
+        "Locator",
+        "UpperBody",
+        "LeftFootCtrl",
+        "RightGround",
+        "LeftArmCtrl",
+        "RightArmCtrl",
+        "HeadCtrl",
+        "LeftEarCtrl",
+    ];
+    for major in crate::choreo::primitives::hiphop::Major::ALL {
+        for part in parts {
+            let object = match major.name() {
+                "DRUM" => ", drum",
+                "THROWOBJECT" => ", rightDrumStickGroup",
+                _ => "",
+            };
+            let text = format!("START 1 STRONG_BEAT {}: {part}{object}; WEAK_BEAT TWIST: Hips;", major.name());
+            let (groove, warnings) = compile(&one_line(&text), &beats, &GrooveSettings::default());
+            let arm = part.contains("Arm");
+            if object.is_empty() || arm {
+                assert!(warnings.is_empty(), "{text}: {warnings:?}");
+            } else {
+                assert!(!warnings.is_empty(), "{text}: needs an arm");
+            }
+            let (step, at) = largest_step(&groove.timeline, 0.0, 3.0);
+            assert!(step.is_finite() && step < 0.01, "{text}: a control jumps by {step} at {at}");
+            let poses = groove.sample_objects(1.3);
+            assert!(poses.iter().all(|p| p.position.is_finite() && p.rotation.is_finite()), "{text}");
+        }
+    }
+}
+
+#[test]
+fn a_move_keeps_the_level_of_its_start() {
+    // The level jumps from 1 to 5 in the middle of the first beat interval (0.5 s).
+    let mut beats = BeatMap::constant_tempo(120.0, 4.0, 0.0, 4);
+    let d = &mut beats.dynamics;
+    d.levels = (0..d.levels.len()).map(|i| if (i as f64) / d.rate < 0.25 { 1 } else { 5 }).collect();
+    let plan = one_line("START 1 STRONG_BEAT LIFT: LeftArmCtrl;");
+    let (groove, _) = compile(&plan, &beats, &GrooveSettings::default());
+    let first = &groove.timeline.moves[0];
+    assert_eq!(first.level, 1);
+    let dims = groove.timeline.dims;
+    let rest = Controls::relaxed_hand(Side::Left, &dims).y;
+    let peak = groove.timeline.sample(0.25).left_arm.hand.y - rest;
+    assert!((peak - 0.3 * dims.leg / 3.0).abs() < 1e-5, "peak {peak}");
+    let second = groove.timeline.moves.iter().find(|m| m.start > 0.9).unwrap();
+    assert_eq!(second.level, 5);
+    let peak = groove.timeline.sample(second.start + 0.25).left_arm.hand.y - rest;
+    assert!((peak - 0.3 * dims.leg * 5.0 / 3.0).abs() < 1e-5, "peak {peak}");
+}
