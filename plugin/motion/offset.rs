@@ -139,6 +139,11 @@ impl OffsetMotion {
 
     /// The offset at normalised time `u`.
     pub fn eval(&self, u: f32) -> PoseOffset {
+        // Every bump and the blend are 0 at the end: a finished motion holds `to` (the
+        // common case when sampling: most parts rest most of the time).
+        if u >= 1.0 {
+            return self.to;
+        }
         let p = match self.path {
             Path::Ease => ease(u),
             Path::Linear => u.clamp(0.0, 1.0),

@@ -79,6 +79,8 @@ pub struct Grip {
     /// The farthest a hand is sent from its shoulder.
     pub reach: f32,
     pub stick_length: f32,
+    /// A held object's orientation in the torso's frame (+Z along the stick), `[left, right]`.
+    pub held: [Quat; 2],
 }
 
 impl Grip {
@@ -87,7 +89,14 @@ impl Grip {
         let rest = |j: JointId| skeleton.joints[j.index()].rest_offset;
         let chest = rest(JointId::Spine) + rest(JointId::Chest);
         let shoulders = Side::BOTH.map(|side| chest + rest(JointId::arm(side)[0]));
-        Self { shoulders, reach: ARM_REACH * (skeleton.upper_arm + skeleton.forearm), stick_length }
+        let held = Side::BOTH.map(|side| Quat::from_rotation_arc(Vec3::Z, Self::stick_direction(side)));
+        Self { shoulders, reach: ARM_REACH * (skeleton.upper_arm + skeleton.forearm), stick_length, held }
+    }
+
+    /// Which way a drumstick in the hand of `side` points in the torso's frame: forward,
+    /// down and a little inwards.
+    fn stick_direction(side: Side) -> Vec3 {
+        Vec3::new(-side.sign() * 0.15, -0.55, 1.0).normalize()
     }
 
     /// The shoulder joint of `side` in stage space.
@@ -100,10 +109,9 @@ impl Grip {
         self.shoulder(c, side) + c.upper_body.rotation() * c.arm(side).hand
     }
 
-    /// A drumstick in the hand of `side`, grip to tip, in the torso's frame: forward, down
-    /// and a little inwards.
+    /// A drumstick in the hand of `side`, grip to tip, in the torso's frame.
     pub fn stick(&self, side: Side) -> Vec3 {
-        Vec3::new(-side.sign() * 0.15, -0.55, 1.0).normalize() * self.stick_length
+        Self::stick_direction(side) * self.stick_length
     }
 
     /// The tip of the drumstick in the hand of `side`, stage space.
@@ -113,7 +121,7 @@ impl Grip {
 
     /// The orientation of an object held in the hand of `side`: its +Z along the stick.
     pub fn held_rotation(&self, c: &Controls, side: Side) -> Quat {
-        c.upper_body.rotation() * Quat::from_rotation_arc(Vec3::Z, self.stick(side).normalize())
+        c.upper_body.rotation() * self.held[side.index()]
     }
 
     /// How far the body must rise (negative: lower) for the hand of `side` to put its stick

@@ -324,12 +324,18 @@ fn look_ahead_fills_free_frames_in_a_straight_line_without_jumps() {
         layer.track.motions.iter().filter(|m| m.path == crate::motion::offset::Path::Ease).collect();
     let links: Vec<&OffsetMotion> =
         layer.track.motions.iter().filter(|m| m.path == crate::motion::offset::Path::Linear).collect();
-    assert!(sways.len() > 5 && links.len() >= sways.len() - 1);
+    assert!(sways.len() > 5 && links.len() >= 2, "{} sways, {} links", sways.len(), links.len());
     for pair in sways.windows(2) {
-        let link = links.iter().find(|l| (l.start - pair[0].end).abs() < 1e-9).expect("a look-ahead in the gap");
-        assert!((link.end - pair[1].start).abs() < 1e-9);
-        assert_eq!(link.from, pair[0].eval(1.0));
-        assert_eq!(link.to, pair[1].from);
+        let (end, next) = (pair[0].eval(1.0), pair[1].from);
+        match links.iter().find(|l| (l.start - pair[0].end).abs() < 1e-9) {
+            // The level changed: a straight line over the whole gap to the next start pose.
+            Some(link) => {
+                assert!((link.end - pair[1].start).abs() < 1e-9);
+                assert_eq!((link.from, link.to), (end, next));
+            }
+            // Same level: the part is already where the next sway starts.
+            None => assert_eq!(end, next),
+        }
     }
     let (step, at) = largest_step(&groove.timeline, 0.0, 12.0);
     assert!(step < 0.01, "a control jumps by {step} at {at}");
