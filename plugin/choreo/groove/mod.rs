@@ -226,6 +226,8 @@ impl<'a> Compiler<'a> {
         f64::from(frame.max(1) - 1) / fps
     }
 
+    /// Adds a warning; one with a key is given only the first time (a mapping that fails
+    /// fails on every beat of its interval).
     fn warn(&mut self, once: Option<String>, message: String, mv: &GrooveMove, start: f64) {
         if let Some(key) = once
             && !self.warned.insert(key)
@@ -427,19 +429,20 @@ impl<'a> Compiler<'a> {
         let performance = match motion.perform(&request) {
             Ok(performance) => performance,
             Err(why) => {
-                self.warn(None, format!("{} on {} {why}; it is skipped", mv.name, mv.part), mv, p.start);
+                let once = format!("fail {} {key} {}", p.interval, mv.name);
+                self.warn(Some(once), format!("{} on {} {why}; it is skipped", mv.name, mv.part), mv, p.start);
                 return self.record(p, Some(control), level, false, &[]);
             }
         };
         if mv.name == "SWAY" {
             self.sway_side.insert(key.clone(), -sway_to);
         }
-        self.busy.insert(key, p.end);
+        self.busy.insert(key.clone(), p.end);
         self.push_segments(p, control, &performance);
         if let Some((height, dip)) = performance.body_jump {
             if self.timeline.tracks.jumps.busy_until() > p.start + 1e-9 {
                 let msg = format!("JUMP on {}: the body is still in the air from another jump", mv.part);
-                self.warn(None, msg, mv, p.start);
+                self.warn(Some(format!("jump {} {key}", p.interval)), msg, mv, p.start);
             } else {
                 self.timeline.tracks.jumps.push(JumpMotion { start: p.start, end: p.end, height, dip });
             }
@@ -494,7 +497,7 @@ impl<'a> Compiler<'a> {
         };
         if self.object_busy.get(&object).is_some_and(|&until| until > flight.start + 1e-9) {
             let msg = format!("THROW: `{name}` is still in the air; this throw goes without it");
-            return self.warn(None, msg, p.mv, p.start);
+            return self.warn(Some(format!("airborne {} {name}", p.interval)), msg, p.mv, p.start);
         }
         self.object_busy.insert(object, flight.end);
         self.flights.push(PendingFlight { object, side, flight });
