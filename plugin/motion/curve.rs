@@ -7,19 +7,34 @@ use serde::{Deserialize, Serialize};
 
 /// Eq. 4.1: ease-in-ease-out, `(sin(uπ − π/2) + 1) / 2`: 0 → 1 with zero slope at both ends.
 pub fn ease(u: f32) -> f32 {
-    let u = u.clamp(0.0, 1.0);
+    // Outside the curve there is nothing to evaluate (held controls cost no trigonometry).
+    if u <= 0.0 || u.is_nan() {
+        return 0.0;
+    }
+    if u >= 1.0 {
+        return 1.0;
+    }
     ((u * PI - FRAC_PI_2).sin() + 1.0) / 2.0
 }
 
 /// Eq. 4.3 with `c = π / total`: half a sine period, 0 → 1 → 0 (a lift and a set-down).
 pub fn sine_arc(u: f32) -> f32 {
-    (u.clamp(0.0, 1.0) * PI).sin()
+    if u <= 0.0 || u >= 1.0 || u.is_nan() {
+        return 0.0;
+    }
+    (u * PI).sin()
 }
 
 /// Eq. 4.3 with `c = π / (2·total)` (the thesis's Cross): a quarter period, 0 → 1, fast
 /// start and a soft arrival.
 pub fn sine_rise(u: f32) -> f32 {
-    (u.clamp(0.0, 1.0) * FRAC_PI_2).sin()
+    if u <= 0.0 || u.is_nan() {
+        return 0.0;
+    }
+    if u >= 1.0 {
+        return 1.0;
+    }
+    (u * FRAC_PI_2).sin()
 }
 
 /// The Jump curve (eq. 4.3 from π to 4π, thesis fig. 4.4, 4.6) split into thirds: a small
@@ -109,7 +124,8 @@ mod tests {
     fn sine_curves_match_eq_4_3() {
         assert_eq!(sine_arc(0.0), 0.0);
         assert!((sine_arc(0.5) - 1.0).abs() < 1e-6);
-        assert!(sine_arc(1.0).abs() < 1e-6);
+        assert_eq!(sine_arc(1.0), 0.0);
+        assert_eq!((ease(f32::NAN), sine_arc(f32::NAN), sine_rise(f32::NAN)), (0.0, 0.0, 0.0));
         assert!((sine_rise(1.0) - 1.0).abs() < 1e-6);
         assert!((sine_rise(1.0 / 3.0) - 0.5).abs() < 1e-6);
     }

@@ -146,7 +146,9 @@ impl FootMotion {
         if self.lift != 0.0 && w1 > w0 {
             position.y += self.lift * sine_arc((u - w0) / (w1 - w0));
         }
-        if let Some(orbit) = self.orbit {
+        if let Some(orbit) = self.orbit
+            && orbit.angle != 0.0
+        {
             let q = Quat::from_rotation_y(orbit.angle * p);
             position = orbit.pivot + q * (position - orbit.pivot);
             base = orbit.pivot + q * (base - orbit.pivot);
