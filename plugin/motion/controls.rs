@@ -14,12 +14,27 @@ use super::dims::BodyDims;
 /// `Ry(yaw) · Rx(pitch)` built from half-angle sines directly (one `sin_cos` per non-zero
 /// angle; rig solving calls this for every dancer every frame).
 pub fn yaw_pitch(yaw: f32, pitch: f32) -> Quat {
-    let (sy, cy) = (0.5 * yaw).sin_cos();
-    if pitch == 0.0 {
-        return Quat::from_xyzw(0.0, sy, 0.0, cy);
+    match (yaw == 0.0, pitch == 0.0) {
+        (true, true) => Quat::IDENTITY,
+        (false, true) => yaw_only(yaw),
+        (true, false) => pitch_only(pitch),
+        (false, false) => yaw_only(yaw) * pitch_only(pitch),
     }
-    let (sp, cp) = (0.5 * pitch).sin_cos();
-    Quat::from_xyzw(cy * sp, sy * cp, -sy * sp, cy * cp)
+}
+
+/// `Ry(yaw)` from the half-angle sine.
+pub fn yaw_only(yaw: f32) -> Quat {
+    let (s, c) = (0.5 * yaw).sin_cos();
+    Quat::from_xyzw(0.0, s, 0.0, c)
+}
+
+/// `Rx(pitch)` from the half-angle sine (the identity for 0).
+pub fn pitch_only(pitch: f32) -> Quat {
+    if pitch == 0.0 {
+        return Quat::IDENTITY;
+    }
+    let (s, c) = (0.5 * pitch).sin_cos();
+    Quat::from_xyzw(s, 0.0, 0.0, c)
 }
 
 /// Left or right side of the body.
@@ -298,7 +313,7 @@ mod tests {
 
     #[test]
     fn yaw_pitch_matches_the_rotation_product() {
-        for (yaw, pitch) in [(0.0, 0.0), (0.7, 0.0), (-2.1, 0.4), (3.5, -0.9)] {
+        for (yaw, pitch) in [(0.0, 0.0), (0.7, 0.0), (0.0, 0.3), (-2.1, 0.4), (3.5, -0.9)] {
             let slow = Quat::from_rotation_y(yaw) * Quat::from_rotation_x(pitch);
             assert!(yaw_pitch(yaw, pitch).abs_diff_eq(slow, 1e-6), "{yaw} {pitch}");
         }

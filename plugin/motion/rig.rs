@@ -3,7 +3,7 @@
 use glam::{Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
-use super::controls::{Controls, Side, yaw_pitch};
+use super::controls::{Controls, Side, pitch_only, yaw_only, yaw_pitch};
 use super::ik::{bone_rotation, solve_two_bone};
 use super::skeleton::{JointId, Skeleton};
 
@@ -160,10 +160,10 @@ impl Rig {
             let [hip, knee, ankle, toes] = JointId::leg(side);
             let foot = controls.foot(side);
             let root = offset(hip);
-            let foot_rot = foot.rotation();
+            let (turn, raise) = (yaw_only(foot.yaw), pitch_only(foot.pitch));
+            let foot_rot = turn * raise;
             let target = to_pelvis.point(foot.ankle_with(foot_rot, dims));
-            let toes_rot = yaw_pitch(foot.yaw, 0.0);
-            let forward = to_pelvis.rotation * (toes_rot * Vec3::Z);
+            let forward = to_pelvis.rotation * (turn * Vec3::Z);
             let pole = if foot.knee_out == 0.0 {
                 forward
             } else {
@@ -178,7 +178,7 @@ impl Rig {
             set(knee, at(knee, thigh_rot.inverse() * shin_rot));
             set(ankle, at(ankle, shin_rot.inverse() * foot_in_pelvis));
             // Toes flat: undo the heel raise.
-            set(toes, at(toes, yaw_pitch(0.0, -foot.pitch)));
+            set(toes, at(toes, raise.conjugate()));
         }
     }
 }
