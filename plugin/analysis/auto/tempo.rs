@@ -10,6 +10,10 @@ use rustfft::num_complex::Complex;
 /// Weights of the autocorrelation at 1, 2, 3 and 4 beat periods in a period's score.
 const COMB_WEIGHTS: [f32; 4] = [1.0, 0.5, 0.25, 0.5];
 
+/// Weight of the autocorrelation at half the beat period: a true beat is usually
+/// subdivided in two, while a dotted (1.5-beat) pulse is not.
+const HALF_WEIGHT: f32 = 0.5;
+
 /// Tempo estimation constants.
 #[derive(Clone, Copy, Debug)]
 pub struct TempoConfig {
@@ -92,7 +96,10 @@ pub fn estimate(onset: &[f32], config: &TempoConfig) -> TempoEstimate {
         }
         let row = &mut tempogram[k * lags..(k + 1) * lags];
         for (lag, r) in row.iter_mut().enumerate().skip(1) {
-            *r = COMB_WEIGHTS.iter().enumerate().map(|(m, w)| w * acf[(m + 1) * lag]).sum();
+            let multiples: f32 = COMB_WEIGHTS.iter().enumerate().map(|(m, w)| w * acf[(m + 1) * lag]).sum();
+            // The half period (the subdivision) at a fractional lag for odd periods.
+            let half = 0.5 * (acf[lag / 2] + acf[lag.div_ceil(2)]);
+            *r = multiples + HALF_WEIGHT * half;
         }
         for (g, r) in global.iter_mut().zip(row.iter()) {
             *g += f64::from(*r);

@@ -37,11 +37,9 @@ fn thesis_table_3_1_every_beat_up_to_noise_a_quarter() {
 
 #[test]
 fn thesis_table_3_3_every_beat_up_to_noise_a_quarter() {
-    // Two seeds here keep the test fast; `all_thesis_seeds` runs all ten.
-    for seed in [1, 2] {
-        for noise in noise_levels_up_to_a_quarter() {
-            assert_finds_every_beat(&BeepSignal::table_3_3(noise, seed));
-        }
+    // One seed keeps the test fast; `all_thesis_seeds` runs all ten.
+    for noise in noise_levels_up_to_a_quarter() {
+        assert_finds_every_beat(&BeepSignal::table_3_3(noise, 1));
     }
 }
 
