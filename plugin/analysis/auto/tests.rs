@@ -179,3 +179,21 @@ fn deterministic() {
     let (audio, _) = BeepSignal::table_3_1(Some(8.0)).render();
     assert_eq!(analyze(&audio, &AutoParams::default()), analyze(&audio, &AutoParams::default()));
 }
+
+#[test]
+fn bundled_reel_with_its_tempo_change_and_bar_phase() {
+    let song = crate::synth::render_reel(22_050);
+    let truth: Vec<f64> = song.beats.iter().map(|b| b.time).collect();
+    let map = analyze(&song.audio, &AutoParams::default()).unwrap();
+    let scores = score_beats(&truth, &beat_times(&map));
+    assert!(scores.f_measure >= 0.95, "{scores:?}");
+    let bars = crate::analysis::eval::bar_agreement(&song.beats, &map.beats).unwrap();
+    assert!(bars.in_bar >= 0.95 && bars.strong >= 0.95, "{bars:?}");
+    // The tempo change: beat intervals after it match the truth's.
+    let change = truth.windows(3).position(|w| ((w[2] - w[1]) - (w[1] - w[0])).abs() > 0.01).unwrap() + 2;
+    let after = |beats: &[f64]| {
+        let late: Vec<f64> = beats.iter().copied().filter(|&t| t > truth[change] + 2.0).collect();
+        (late[late.len() - 1] - late[0]) / (late.len() - 1) as f64
+    };
+    assert!((after(&beat_times(&map)) / after(&truth) - 1.0).abs() < 0.01);
+}
