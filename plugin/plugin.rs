@@ -6,8 +6,8 @@ use bevy::transform::TransformSystems;
 use crate::analysis::{AnalysisSettings, BeatMap};
 use crate::character::{self, RigCache};
 use crate::dance::{
-    self, BeatMessage, DanceScript, DanceScriptLoader, DanceStyles, DynamicsMessage, MoveEnded, MoveStarted,
-    ScriptErrors, TimelineCache, Troupe, TroupeLoader,
+    self, BeatMessage, DanceScript, DanceScriptLoader, DanceStyles, DynamicsMessage, GrooveScript, GrooveScriptLoader,
+    MoveEnded, MoveStarted, ScriptErrors, TimelineCache, Troupe, TroupeLoader,
 };
 use crate::song::{self, AudioOutput, AudioOutputMode, BeatMapLoader, BeatMapReady, Song, SongFinished, SongLoader};
 
@@ -32,6 +32,8 @@ pub struct MusicDancePlugin {
     pub audio_output: AudioOutputMode,
     /// How songs without a `.beats.ron` are analysed ([`BeatSource::Auto`](crate::song::BeatSource::Auto)).
     pub analysis: AnalysisSettings,
+    /// The seed of `.groove` scripts' RANDOM choices: the same seed gives the same dance.
+    pub seed: u64,
     /// Give every [`Dancer`](crate::dance::Dancer) without a
     /// [`CustomCharacter`](crate::character::CustomCharacter) the built-in skeleton.
     pub spawn_builtin_character: bool,
@@ -44,6 +46,7 @@ impl Default for MusicDancePlugin {
             start_frame_rate: 24.0,
             audio_output: AudioOutputMode::Auto,
             analysis: AnalysisSettings::default(),
+            seed: 1,
             spawn_builtin_character: true,
         }
     }
@@ -56,6 +59,7 @@ pub struct MusicDanceSettings {
     pub latency: f64,
     pub start_frame_rate: f64,
     pub analysis: AnalysisSettings,
+    pub seed: u64,
 }
 
 /// The plugin's system sets, in the order they run each frame:
@@ -88,6 +92,7 @@ impl Plugin for MusicDancePlugin {
             latency: self.latency,
             start_frame_rate: self.start_frame_rate,
             analysis: self.analysis.clone(),
+            seed: self.seed,
         })
         .insert_resource(AudioOutput::open(self.audio_output))
         .init_resource::<DanceStyles>()
@@ -102,6 +107,8 @@ impl Plugin for MusicDancePlugin {
         .init_asset_loader::<TroupeLoader>()
         .init_asset::<DanceScript>()
         .init_asset_loader::<DanceScriptLoader>()
+        .init_asset::<GrooveScript>()
+        .init_asset_loader::<GrooveScriptLoader>()
         .add_message::<SongFinished>()
         .add_message::<BeatMapReady>()
         .add_message::<BeatMessage>()

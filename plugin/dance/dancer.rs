@@ -6,9 +6,9 @@ use std::sync::Arc;
 use bevy::ecs::component::{Component, Mutable, StorageType};
 use bevy::prelude::*;
 
-use super::{DanceScript, Troupe};
+use super::{DanceScript, GrooveScript, Troupe};
 use crate::choreo::{FootState, TimedMove, Timeline};
-use crate::motion::{Controls, Pose};
+use crate::motion::{Controls, JointTransform};
 
 /// Makes an entity dance. Its `Transform` places the dancer on the stage; the
 /// choreography moves it from there.
@@ -42,6 +42,8 @@ pub enum DanceSource {
     Troupe { troupe: Handle<Troupe>, character: u32 },
     /// A sequence script on its own.
     Dance(Handle<DanceScript>),
+    /// A hip-hop mapping script, mapped onto the song's strong and weak beats and dynamics.
+    Groove(Handle<GrooveScript>),
 }
 
 impl Dancer {
@@ -57,6 +59,11 @@ impl Dancer {
     /// A `.dance` script on its own.
     pub fn dance(script: Handle<DanceScript>) -> Self {
         Self::new(DanceSource::Dance(script))
+    }
+
+    /// A `.groove` hip-hop mapping script.
+    pub fn groove(script: Handle<GrooveScript>) -> Self {
+        Self::new(DanceSource::Groove(script))
     }
 
     pub fn with_offset_beats(mut self, beats: f64) -> Self {
@@ -120,15 +127,11 @@ impl Choreography {
 #[derive(Component, Clone, Debug, Default)]
 pub struct DancerControls(pub Controls);
 
-/// The built-in skeleton's joints solved from [`DancerControls`] (IK included).
-#[derive(Component, Clone, Debug)]
-pub struct DancerPose(pub Pose);
-
-impl Default for DancerPose {
-    fn default() -> Self {
-        Self(Pose { local: Vec::new(), world: Vec::new() })
-    }
-}
+/// The built-in skeleton's joints solved from [`DancerControls`] (IK included):
+/// each joint's transform in its parent's space, by [`JointId::index`](crate::motion::JointId::index)
+/// (what the joint entities' `Transform`s get; transform propagation does the rest).
+#[derive(Component, Clone, Debug, Default)]
+pub struct DancerPose(pub Vec<JointTransform>);
 
 /// `FootState` is a plain type of the pure choreography layer; on a dancer it is
 /// the foot state at the current song time (inserted with the dancer's first timeline).

@@ -18,7 +18,9 @@ pub use dancer::{Choreography, DanceSource, Dancer, DancerControls, DancerPose};
 pub use messages::{BeatMessage, DynamicsMessage, MoveEnded, MoveRef, MoveStart, MoveStarted};
 pub use pose::DancerRig;
 pub(crate) use pose::{solve_poses, write_joint_transforms};
-pub use script_assets::{DanceScript, DanceScriptLoader, ScriptLoadError, Troupe, TroupeLoader};
+pub use script_assets::{
+    DanceScript, DanceScriptLoader, GrooveScript, GrooveScriptLoader, ScriptLoadError, Troupe, TroupeLoader,
+};
 pub(crate) use script_errors::collect_script_errors;
 pub use script_errors::{ScriptError, ScriptErrors};
 pub use styles::DanceStyles;

@@ -15,17 +15,22 @@ pub struct DancerRig {
     pub joints: Vec<Entity>,
 }
 
-/// Solves every dancer with a rig. Allocates nothing once poses are sized.
+/// Solves every dancer with a rig, in parallel. Allocates nothing once poses are sized.
 pub(crate) fn solve_poses(mut dancers: Query<(&DancerRig, &DancerControls, &mut DancerPose)>) {
     dancers.par_iter_mut().for_each(|(rig, controls, mut pose)| {
-        rig.rig.solve_into(&controls.0, &mut pose.0);
+        let joints = rig.joints.len();
+        if pose.0.len() != joints {
+            pose.0.resize(joints, JointTransform::IDENTITY);
+        }
+        // Local transforms only: the joint entities' transform propagation computes the rest.
+        rig.rig.solve_local_into(&controls.0, &mut pose.0);
     });
 }
 
 /// Copies solved joints into the joint entities' `Transform`s (each joint in its parent's space).
 pub(crate) fn write_joint_transforms(dancers: Query<(&DancerRig, &DancerPose)>, mut joints: Query<&mut Transform>) {
     for (rig, pose) in &dancers {
-        for (&entity, local) in rig.joints.iter().zip(&pose.0.local) {
+        for (&entity, local) in rig.joints.iter().zip(&pose.0) {
             if let Ok(mut transform) = joints.get_mut(entity) {
                 set_transform(&mut transform, local);
             }

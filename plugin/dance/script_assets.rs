@@ -12,10 +12,10 @@ use bevy::prelude::*;
 
 use super::DanceStyles;
 use crate::asset_file::{AssetReadError, read_asset_file};
-use crate::choreo::style::StyleRegistry;
+use crate::choreo::style::{StyleCatalog, StyleRegistry};
 use crate::script::{
-    DancePlan, MappingEntry, MemorySource, ResolveOptions, Resolved, TroupePlan, parse_troupe, resolve_dance,
-    resolve_troupe, sibling_candidates,
+    DancePlan, GroovePlan, MappingEntry, MemorySource, ResolveOptions, Resolved, TroupePlan, parse_troupe,
+    resolve_dance, resolve_groove, resolve_troupe, sibling_candidates,
 };
 
 /// A resolved master script: every character with its resolved dance.
@@ -30,6 +30,13 @@ pub struct Troupe {
 #[derive(Asset, TypePath, Clone, Debug)]
 pub struct DanceScript {
     pub plan: DancePlan,
+    pub warnings: Vec<String>,
+}
+
+/// A resolved hip-hop mapping script (`.groove`).
+#[derive(Asset, TypePath, Clone, Debug)]
+pub struct GrooveScript {
+    pub plan: GroovePlan,
     pub warnings: Vec<String>,
 }
 
@@ -55,6 +62,18 @@ pub struct TroupeLoader {
 #[derive(TypePath)]
 pub struct DanceScriptLoader {
     styles: Arc<StyleRegistry>,
+}
+
+/// Loads `.groove` hip-hop mapping scripts.
+#[derive(TypePath)]
+pub struct GrooveScriptLoader {
+    styles: Arc<StyleRegistry>,
+}
+
+impl FromWorld for GrooveScriptLoader {
+    fn from_world(world: &mut World) -> Self {
+        Self { styles: world.resource::<DanceStyles>().styles.clone() }
+    }
 }
 
 impl FromWorld for TroupeLoader {
@@ -143,16 +162,34 @@ impl AssetLoader for DanceScriptLoader {
         context: &mut LoadContext<'_>,
     ) -> Result<DanceScript, Self::Error> {
         let (file, text) = read_script(reader, context).await?;
-        let style = self
-            .styles
-            .get(crate::script::DEFAULT_STYLE)
-            .cloned()
-            .unwrap_or_else(crate::choreo::style::StyleCatalog::celtic);
+        let style = self.styles.get(crate::script::DEFAULT_STYLE).cloned().unwrap_or_else(StyleCatalog::celtic);
         let (plan, warnings) = accept(&file, resolve_dance(&file, &text, &style, ResolveOptions::default()))?;
         Ok(DanceScript { plan, warnings })
     }
 
     fn extensions(&self) -> &[&str] {
         &["dance"]
+    }
+}
+
+impl AssetLoader for GrooveScriptLoader {
+    type Asset = GrooveScript;
+    type Settings = ();
+    type Error = ScriptLoadError;
+
+    async fn load(
+        &self,
+        reader: &mut dyn Reader,
+        _: &(),
+        context: &mut LoadContext<'_>,
+    ) -> Result<GrooveScript, Self::Error> {
+        let (file, text) = read_script(reader, context).await?;
+        let style = self.styles.get("hiphop").cloned().unwrap_or_else(StyleCatalog::hiphop);
+        let (plan, warnings) = accept(&file, resolve_groove(&file, &text, &style))?;
+        Ok(GrooveScript { plan, warnings })
+    }
+
+    fn extensions(&self) -> &[&str] {
+        &["groove"]
     }
 }

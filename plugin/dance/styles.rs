@@ -6,6 +6,7 @@ use std::sync::Arc;
 use bevy::prelude::*;
 
 use crate::choreo::PrimitiveRegistry;
+use crate::choreo::primitives::hiphop::GrooveRegistry;
 use crate::choreo::style::{StyleCatalog, StyleRegistry};
 
 /// Styles and primitive motions. Register a third style here before scripts load:
@@ -14,11 +15,17 @@ use crate::choreo::style::{StyleCatalog, StyleRegistry};
 pub struct DanceStyles {
     pub styles: Arc<StyleRegistry>,
     pub primitives: Arc<PrimitiveRegistry>,
+    /// The hip-hop system's primitives (mapped onto beats by `.groove` scripts).
+    pub grooves: Arc<GrooveRegistry>,
 }
 
 impl Default for DanceStyles {
     fn default() -> Self {
-        Self { styles: Arc::new(StyleRegistry::builtin()), primitives: Arc::new(PrimitiveRegistry::celtic()) }
+        Self {
+            styles: Arc::new(StyleRegistry::builtin()),
+            primitives: Arc::new(PrimitiveRegistry::celtic()),
+            grooves: Arc::new(GrooveRegistry::hiphop()),
+        }
     }
 }
 

@@ -7,10 +7,11 @@ use std::sync::Arc;
 
 use bevy::prelude::*;
 
-use super::{Choreography, DanceScript, DanceSource, DanceStyles, Dancer, Troupe};
+use super::{Choreography, DanceScript, DanceSource, DanceStyles, Dancer, GrooveScript, Troupe};
 use crate::analysis::BeatMap;
-use crate::choreo::{CompileSettings, Timeline, compile};
+use crate::choreo::{CompileSettings, GrooveSettings, Timeline, compile, compile_groove};
 use crate::plugin::MusicDanceSettings;
+use crate::script::{DancePlan, GroovePlan};
 use crate::song::{BeatSource, SongPlayer};
 
 /// What a timeline was compiled from.
@@ -28,6 +29,13 @@ pub struct TimelineKey {
 enum ScriptId {
     Character(AssetId<Troupe>, u32),
     Dance(AssetId<DanceScript>),
+    Groove(AssetId<GrooveScript>),
+}
+
+/// A plan to compile: a sequence (Celtic compiler) or a mapping (groove compiler).
+enum Plan<'a> {
+    Dance(&'a DancePlan),
+    Groove(&'a GroovePlan),
 }
 
 /// Compiled timelines by what they were compiled from.
@@ -52,7 +60,13 @@ pub(crate) fn forget_changed_scripts(
     mut cache: ResMut<TimelineCache>,
     mut troupes: MessageReader<AssetEvent<Troupe>>,
     mut dances: MessageReader<AssetEvent<DanceScript>>,
+    mut grooves: MessageReader<AssetEvent<GrooveScript>>,
 ) {
+    for event in grooves.read() {
+        if let AssetEvent::Modified { id } | AssetEvent::Removed { id } = event {
+            cache.timelines.retain(|key, _| key.script != ScriptId::Groove(*id));
+        }
+    }
     for event in troupes.read() {
         if let AssetEvent::Modified { id } | AssetEvent::Removed { id } = event {
             cache.timelines.retain(|key, _| !matches!(key.script, ScriptId::Character(t, _) if t == *id));
@@ -70,12 +84,13 @@ pub(crate) fn forget_changed_scripts(
 pub(crate) fn timelines_may_change(
     mut troupes: MessageReader<AssetEvent<Troupe>>,
     mut dances: MessageReader<AssetEvent<DanceScript>>,
+    mut grooves: MessageReader<AssetEvent<GrooveScript>>,
     mut beat_maps: MessageReader<AssetEvent<BeatMap>>,
     dancers: Query<(), Changed<Dancer>>,
     songs: Query<(), Changed<SongPlayer>>,
 ) -> bool {
     // Read every reader (no short-circuit), so old events are not seen again next frame.
-    let events = troupes.read().count() + dances.read().count() + beat_maps.read().count();
+    let events = troupes.read().count() + dances.read().count() + grooves.read().count() + beat_maps.read().count();
     events > 0 || !dancers.is_empty() || !songs.is_empty()
 }
 
@@ -89,6 +104,7 @@ pub(crate) fn assign_timelines(
     styles: Res<DanceStyles>,
     troupes: Res<Assets<Troupe>>,
     dances: Res<Assets<DanceScript>>,
+    grooves: Res<Assets<GrooveScript>>,
     beat_maps: Res<Assets<BeatMap>>,
     songs: Query<(Entity, &SongPlayer)>,
     mut dancers: Query<(Entity, &Dancer, &mut Choreography)>,
@@ -105,11 +121,15 @@ pub(crate) fn assign_timelines(
             DanceSource::Troupe { troupe, character } => {
                 let Some(troupe_asset) = troupes.get(troupe) else { continue };
                 let Some(c) = troupe_asset.plan.characters.iter().find(|c| c.id == *character) else { continue };
-                (ScriptId::Character(troupe.id(), *character), &c.dance, (c.dynamics, c.offset_beats))
+                (ScriptId::Character(troupe.id(), *character), Plan::Dance(&c.dance), (c.dynamics, c.offset_beats))
             }
             DanceSource::Dance(dance) => {
                 let Some(asset) = dances.get(dance) else { continue };
-                (ScriptId::Dance(dance.id()), &asset.plan, (true, 0.0))
+                (ScriptId::Dance(dance.id()), Plan::Dance(&asset.plan), (true, 0.0))
+            }
+            DanceSource::Groove(groove) => {
+                let Some(asset) = grooves.get(groove) else { continue };
+                (ScriptId::Groove(groove.id()), Plan::Groove(&asset.plan), (true, 0.0))
             }
         };
         let key = TimelineKey {
@@ -133,7 +153,16 @@ pub(crate) fn assign_timelines(
                 offset_beats: dancer.offset_beats + script_dynamics.1,
                 ..default()
             };
-            let (timeline, warnings) = compile(plan, beat_map, &styles.primitives, &compile_settings);
+            let (timeline, warnings) = match plan {
+                Plan::Dance(plan) => compile(plan, beat_map, &styles.primitives, &compile_settings),
+                Plan::Groove(plan) => {
+                    let groove_settings =
+                        GrooveSettings { compile: compile_settings, seed: settings.seed, ..default() };
+                    let (groove, warnings) = compile_groove(plan, beat_map, &styles.grooves, &groove_settings);
+                    info!("groove compiled with RANDOM seed {}", groove.seed);
+                    (groove.timeline, warnings)
+                }
+            };
             for warning in &warnings {
                 let place =
                     warning.origin.first().map(|o| format!("{}:{}:{}: ", o.file, o.line, o.column)).unwrap_or_default();

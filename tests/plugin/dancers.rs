@@ -137,10 +137,37 @@ fn joints_carry_the_solved_pose() {
     let rig = app.world().get::<bevy_music_dance::dance::DancerRig>(dancers[0]).unwrap().clone();
     let pose = app.world().get::<DancerPose>(dancers[0]).unwrap().0.clone();
     assert_eq!(rig.joints.len(), rig.rig.skeleton().joints.len());
-    for (joint, local) in rig.joints.iter().zip(&pose.local) {
+    assert_eq!(pose.len(), rig.joints.len());
+    for (joint, local) in rig.joints.iter().zip(&pose) {
         let transform = app.world().get::<Transform>(*joint).unwrap();
         assert!((transform.translation - Vec3::from_array(local.translation.to_array())).length() < 1e-6);
     }
     let names: Vec<String> = rig.joints.iter().map(|&j| app.world().get::<Name>(j).unwrap().to_string()).collect();
     assert_eq!(names.len(), rig.rig.skeleton().joints.len());
+}
+
+#[test]
+fn a_groove_dancer_moves_on_the_beats_of_its_mapping_script() {
+    let mut app = app();
+    let truth = parse_beat_list(include_str!("../../assets/music/reel.beats")).unwrap();
+    let map = BeatMap::from_listed_beats(&truth, 71.0);
+    let grid = app.world_mut().resource_mut::<Assets<BeatMap>>().add(map.clone());
+    let server = app.world().resource::<AssetServer>().clone();
+    let song =
+        app.world_mut().spawn(SongPlayer::new(server.load("music/reel.wav")).with_beats(BeatSource::Map(grid))).id();
+    let dancer = app.world_mut().spawn(Dancer::groove(server.load("grooves/party.groove"))).id();
+    wait_until(&mut app, |app| {
+        app.world().get::<Choreography>(dancer).unwrap().timeline().is_some() && song_clock(app, song).is_playing()
+    });
+    let timeline = app.world().get::<Choreography>(dancer).unwrap().timeline().unwrap().clone();
+    assert!(timeline.moves.iter().any(|m| m.name == "HEADBOB"));
+    // Every major move starts on a beat of the grid.
+    for m in timeline.moves.iter().enumerate().filter(|(i, m)| m.main == *i).map(|(_, m)| m) {
+        let nearest = map.beats.iter().map(|b| (b.time - m.start).abs()).fold(f64::INFINITY, f64::min);
+        assert!(nearest < 1e-3, "{} at {} is {nearest} s off the beat", m.name, m.start);
+    }
+    for _ in 0..240 {
+        app.update();
+        assert_controls_match_timeline(&app, song, &[dancer]);
+    }
 }
