@@ -6,7 +6,7 @@
 //! 2. an autocorrelation tempogram with a log-Gaussian tempo prior (Ellis 2007)
 //!    and a Viterbi path through it for the local tempo;
 //! 3. dynamic-programming beat tracking that follows that local tempo (Ellis 2007);
-//! 4. meter and bar phase from beat-synchronous bass accents;
+//! 4. meter and bar phase from beat-synchronous bass accents and chord changes;
 //! 5. BS.1770 loudness quantised to levels 1..=5 relative to the song.
 //!
 //! See `docs/analysis.md` for the reasoning and measured accuracy.
@@ -160,7 +160,8 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
     let radius = ((estimate.period / 8.0).round() as usize).max(1);
     let bass = normalised_novelty(&features.bass_onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
     let bass_accents = meter::accents_at(&bass, &frames, radius);
-    let phase = meter::bar_phase(&bass_accents, params.triple_meter_bias);
+    let change = meter::harmonic_change(&features.chroma, &frames);
+    let phase = meter::bar_phase(&bass_accents, &change, params.triple_meter_bias);
     let strengths = beat_strengths(&score, &frames);
     let per_bar = usize::from(phase.beats_per_bar);
     let shift = (per_bar - phase.first_downbeat % per_bar) % per_bar;

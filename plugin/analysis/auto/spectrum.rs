@@ -37,6 +37,8 @@ pub struct Features {
     pub bass_onset: Vec<f32>,
     /// Mean square of the K-weighted signal in the frame (BS.1770 weighting).
     pub k_power: Vec<f32>,
+    /// Chroma: spectral power folded onto the 12 pitch classes, 12 values per frame.
+    pub chroma: Vec<f32>,
 }
 
 /// Computes the features of `samples` at `sample_rate`. `peak` is the largest
@@ -72,7 +74,9 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Spe
         onset: Vec::with_capacity(frames),
         bass_onset: Vec::with_capacity(frames),
         k_power: Vec::with_capacity(frames),
+        chroma: Vec::with_capacity(frames * 12),
     };
+    let pitch_class = pitch_classes(size, rate);
     let lag = config.flux_lag.max(1);
     // Ring of the last `lag + 1` log-band spectra.
     let mut history = vec![vec![0f32; bands.count]; lag + 1];
@@ -120,6 +124,13 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Spe
             out.onset.push(flux);
             out.bass_onset.push(bass);
             out.k_power.push(p.iter().zip(&k_gain).map(|(p, g)| p * g).sum());
+            let mut chroma = [0f32; 12];
+            for (p, &class) in p.iter().zip(&pitch_class) {
+                if class < 12 {
+                    chroma[class as usize] += p;
+                }
+            }
+            out.chroma.extend_from_slice(&chroma);
         }
         frame += pair;
     }
@@ -130,6 +141,23 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Spe
 fn window_size(rate: f64, seconds: f64) -> usize {
     let exact = (rate * seconds).max(64.0);
     1usize << exact.log2().round() as u32
+}
+
+/// Chroma range: below it bins are too coarse for pitch, above it overtones dominate.
+const CHROMA_HZ: (f64, f64) = (80.0, 5000.0);
+
+/// The pitch class (0 = A) of every bin in the chroma range, 12 elsewhere.
+fn pitch_classes(size: usize, rate: f64) -> Vec<u8> {
+    (0..=size / 2)
+        .map(|k| {
+            let f = k as f64 * rate / size as f64;
+            if f < CHROMA_HZ.0 || f > CHROMA_HZ.1 {
+                12
+            } else {
+                ((12.0 * (f / 440.0).log2()).round().rem_euclid(12.0)) as u8
+            }
+        })
+        .collect()
 }
 
 fn hann(size: usize) -> Vec<f32> {
