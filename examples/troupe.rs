@@ -179,6 +179,8 @@ mod scene {
                 }),
                 MusicDancePlugin::default(),
             ));
+            #[cfg(feature = "panel")]
+            app.add_plugins(bevy_music_dance::MusicDancePanelPlugin);
         }
         app.insert_resource(options)
             .insert_resource(ClearColor(Color::srgb(0.05, 0.05, 0.08)))

@@ -16,12 +16,16 @@ pub mod choreo;
 pub mod clock;
 pub mod dance;
 pub mod motion;
+#[cfg(feature = "panel")]
+mod panel;
 mod plugin;
 pub mod script;
 pub mod song;
 pub mod synth;
 
 pub use asset_file::AssetReadError;
+#[cfg(feature = "panel")]
+pub use panel::MusicDancePanelPlugin;
 pub use plugin::{MusicDancePlugin, MusicDanceSettings, MusicDanceSystems};
 
 /// Everything a game needs to get started.
