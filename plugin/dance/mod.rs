@@ -19,7 +19,8 @@ pub use messages::{BeatMessage, DynamicsMessage, MoveEnded, MoveRef, MoveStart, 
 pub use pose::DancerRig;
 pub(crate) use pose::{solve_poses, write_joint_transforms};
 pub use script_assets::{
-    DanceScript, DanceScriptLoader, GrooveScript, GrooveScriptLoader, ScriptLoadError, Troupe, TroupeLoader,
+    DanceScript, DanceScriptLoader, GrooveScript, GrooveScriptLoader, ScriptLoadError, StandaloneScript,
+    StandaloneScriptLoader, Troupe, TroupeLoader,
 };
 pub(crate) use script_errors::collect_script_errors;
 pub use script_errors::{ScriptError, ScriptErrors};

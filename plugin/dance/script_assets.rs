@@ -4,6 +4,7 @@
 //! script with errors fails to load with every located error rendered; on a
 //! reload that keeps the last good version playing.
 
+use std::marker::PhantomData;
 use std::sync::Arc;
 
 use bevy::asset::io::Reader;
@@ -57,32 +58,62 @@ pub struct TroupeLoader {
     styles: Arc<StyleRegistry>,
 }
 
-/// Loads `.dance` sequence scripts (and the thesis's `.txt` name for them is left to
-/// troupes, since `.txt` is too common an extension to claim).
-#[derive(TypePath)]
-pub struct DanceScriptLoader {
-    styles: Arc<StyleRegistry>,
+/// A script that resolves on its own, with no other files: `.dance` and `.groove`.
+pub trait StandaloneScript: Asset + Sized {
+    type Plan;
+    const EXTENSION: &'static str;
+    fn resolve(file: &str, text: &str, styles: &StyleRegistry) -> Resolved<Self::Plan>;
+    fn new(plan: Self::Plan, warnings: Vec<String>) -> Self;
 }
 
+impl StandaloneScript for DanceScript {
+    type Plan = DancePlan;
+    // The thesis's `.txt` name is left to troupes: `.txt` is too common an extension to claim.
+    const EXTENSION: &'static str = "dance";
+
+    fn resolve(file: &str, text: &str, styles: &StyleRegistry) -> Resolved<DancePlan> {
+        let style = styles.get(crate::script::DEFAULT_STYLE).cloned().unwrap_or_else(StyleCatalog::celtic);
+        resolve_dance(file, text, &style, ResolveOptions::default())
+    }
+
+    fn new(plan: DancePlan, warnings: Vec<String>) -> Self {
+        Self { plan, warnings }
+    }
+}
+
+impl StandaloneScript for GrooveScript {
+    type Plan = GroovePlan;
+    const EXTENSION: &'static str = "groove";
+
+    fn resolve(file: &str, text: &str, styles: &StyleRegistry) -> Resolved<GroovePlan> {
+        let style = styles.get("hiphop").cloned().unwrap_or_else(StyleCatalog::hiphop);
+        resolve_groove(file, text, &style)
+    }
+
+    fn new(plan: GroovePlan, warnings: Vec<String>) -> Self {
+        Self { plan, warnings }
+    }
+}
+
+/// Loads one kind of [`StandaloneScript`].
+#[derive(TypePath)]
+pub struct StandaloneScriptLoader<S: StandaloneScript> {
+    styles: Arc<StyleRegistry>,
+    kind: PhantomData<fn() -> S>,
+}
+
+/// Loads `.dance` sequence scripts.
+pub type DanceScriptLoader = StandaloneScriptLoader<DanceScript>;
 /// Loads `.groove` hip-hop mapping scripts.
-#[derive(TypePath)]
-pub struct GrooveScriptLoader {
-    styles: Arc<StyleRegistry>,
-}
+pub type GrooveScriptLoader = StandaloneScriptLoader<GrooveScript>;
 
-impl FromWorld for GrooveScriptLoader {
+impl<S: StandaloneScript> FromWorld for StandaloneScriptLoader<S> {
     fn from_world(world: &mut World) -> Self {
-        Self { styles: world.resource::<DanceStyles>().styles.clone() }
+        Self { styles: world.resource::<DanceStyles>().styles.clone(), kind: PhantomData }
     }
 }
 
 impl FromWorld for TroupeLoader {
-    fn from_world(world: &mut World) -> Self {
-        Self { styles: world.resource::<DanceStyles>().styles.clone() }
-    }
-}
-
-impl FromWorld for DanceScriptLoader {
     fn from_world(world: &mut World) -> Self {
         Self { styles: world.resource::<DanceStyles>().styles.clone() }
     }
@@ -150,46 +181,18 @@ impl AssetLoader for TroupeLoader {
     }
 }
 
-impl AssetLoader for DanceScriptLoader {
-    type Asset = DanceScript;
+impl<S: StandaloneScript> AssetLoader for StandaloneScriptLoader<S> {
+    type Asset = S;
     type Settings = ();
     type Error = ScriptLoadError;
 
-    async fn load(
-        &self,
-        reader: &mut dyn Reader,
-        _: &(),
-        context: &mut LoadContext<'_>,
-    ) -> Result<DanceScript, Self::Error> {
+    async fn load(&self, reader: &mut dyn Reader, _: &(), context: &mut LoadContext<'_>) -> Result<S, Self::Error> {
         let (file, text) = read_script(reader, context).await?;
-        let style = self.styles.get(crate::script::DEFAULT_STYLE).cloned().unwrap_or_else(StyleCatalog::celtic);
-        let (plan, warnings) = accept(&file, resolve_dance(&file, &text, &style, ResolveOptions::default()))?;
-        Ok(DanceScript { plan, warnings })
+        let (plan, warnings) = accept(&file, S::resolve(&file, &text, &self.styles))?;
+        Ok(S::new(plan, warnings))
     }
 
     fn extensions(&self) -> &[&str] {
-        &["dance"]
-    }
-}
-
-impl AssetLoader for GrooveScriptLoader {
-    type Asset = GrooveScript;
-    type Settings = ();
-    type Error = ScriptLoadError;
-
-    async fn load(
-        &self,
-        reader: &mut dyn Reader,
-        _: &(),
-        context: &mut LoadContext<'_>,
-    ) -> Result<GrooveScript, Self::Error> {
-        let (file, text) = read_script(reader, context).await?;
-        let style = self.styles.get("hiphop").cloned().unwrap_or_else(StyleCatalog::hiphop);
-        let (plan, warnings) = accept(&file, resolve_groove(&file, &text, &style))?;
-        Ok(GrooveScript { plan, warnings })
-    }
-
-    fn extensions(&self) -> &[&str] {
-        &["groove"]
+        std::slice::from_ref(&S::EXTENSION)
     }
 }

@@ -1,19 +1,15 @@
 //! The song clock over the silent kira backend.
 
 use bevy::prelude::*;
-use bevy_music_dance::analysis::{BeatMap, parse_beat_list};
+use bevy_music_dance::analysis::BeatMap;
 use bevy_music_dance::prelude::*;
 use bevy_music_dance::song::SongSound;
 
-use crate::support::{FRAME, app, clock, update_until, wait_until};
+use crate::support::{FRAME, app, clock, spawn_reel_with_true_beats, update_until, wait_until};
 
 /// Spawns the bundled song with its ground-truth beats as the grid and waits until it plays.
 fn playing_reel(app: &mut App) -> (Entity, BeatMap) {
-    let truth = parse_beat_list(include_str!("../../assets/music/reel.beats")).unwrap();
-    let map = BeatMap::from_listed_beats(&truth, 71.0);
-    let handle = app.world_mut().resource_mut::<Assets<BeatMap>>().add(map.clone());
-    let song = app.world().resource::<AssetServer>().load("music/reel.wav");
-    let entity = app.world_mut().spawn(SongPlayer::new(song).with_beats(BeatSource::Map(handle))).id();
+    let (entity, map) = spawn_reel_with_true_beats(app);
     wait_until(app, |app| clock(app).is_playing());
     (entity, map)
 }

@@ -1,20 +1,16 @@
 //! Dancers from a troupe, driven by the song clock.
 
 use bevy::prelude::*;
-use bevy_music_dance::analysis::{BeatMap, parse_beat_list};
+use bevy_music_dance::analysis::BeatMap;
 use bevy_music_dance::prelude::*;
 
-use crate::support::{app, wait_until};
+use crate::support::{app, spawn_reel_with_true_beats, wait_until};
 
 /// The bundled song with its true beats, and dancers for characters 1, 2 and 4 of
 /// the demo troupe (4 dances 2's dance two beats late); waits until all dance.
 fn troupe_scene(app: &mut App) -> (Entity, Vec<Entity>, BeatMap) {
-    let truth = parse_beat_list(include_str!("../../assets/music/reel.beats")).unwrap();
-    let map = BeatMap::from_listed_beats(&truth, 71.0);
-    let grid = app.world_mut().resource_mut::<Assets<BeatMap>>().add(map.clone());
+    let (song, map) = spawn_reel_with_true_beats(app);
     let server = app.world().resource::<AssetServer>().clone();
-    let song =
-        app.world_mut().spawn(SongPlayer::new(server.load("music/reel.wav")).with_beats(BeatSource::Map(grid))).id();
     let troupe: Handle<Troupe> = server.load("troupes/reel.troupe");
     let dancers = [1, 2, 4]
         .into_iter()
@@ -149,12 +145,8 @@ fn joints_carry_the_solved_pose() {
 #[test]
 fn a_groove_dancer_moves_on_the_beats_of_its_mapping_script() {
     let mut app = app();
-    let truth = parse_beat_list(include_str!("../../assets/music/reel.beats")).unwrap();
-    let map = BeatMap::from_listed_beats(&truth, 71.0);
-    let grid = app.world_mut().resource_mut::<Assets<BeatMap>>().add(map.clone());
+    let (song, map) = spawn_reel_with_true_beats(&mut app);
     let server = app.world().resource::<AssetServer>().clone();
-    let song =
-        app.world_mut().spawn(SongPlayer::new(server.load("music/reel.wav")).with_beats(BeatSource::Map(grid))).id();
     let dancer = app.world_mut().spawn(Dancer::groove(server.load("grooves/party.groove"))).id();
     wait_until(&mut app, |app| {
         app.world().get::<Choreography>(dancer).unwrap().timeline().is_some() && song_clock(app, song).is_playing()

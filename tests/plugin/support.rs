@@ -4,6 +4,7 @@ use std::time::{Duration, Instant};
 
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
+use bevy_music_dance::analysis::{BeatMap, parse_beat_list};
 use bevy_music_dance::prelude::*;
 
 pub const FRAME: f64 = 1.0 / 60.0;
@@ -50,4 +51,14 @@ pub fn wait_until(app: &mut App, mut done: impl FnMut(&mut App) -> bool) {
 /// The clock of the only song.
 pub fn clock(app: &mut App) -> SongClock {
     app.world_mut().query::<&SongClock>().single(app.world()).expect("one song").clone()
+}
+
+/// Spawns the bundled song with its ground-truth beats as the grid (not yet playing).
+pub fn spawn_reel_with_true_beats(app: &mut App) -> (Entity, BeatMap) {
+    let truth = parse_beat_list(include_str!("../../assets/music/reel.beats")).unwrap();
+    let map = BeatMap::from_listed_beats(&truth, 71.0);
+    let grid = app.world_mut().resource_mut::<Assets<BeatMap>>().add(map.clone());
+    let song = app.world().resource::<AssetServer>().load("music/reel.wav");
+    let entity = app.world_mut().spawn(SongPlayer::new(song).with_beats(BeatSource::Map(grid))).id();
+    (entity, map)
 }
