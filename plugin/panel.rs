@@ -92,12 +92,18 @@ fn song_header(ui: &mut egui::Ui, clock: &SongClock, map: Option<&BeatMap>, play
         let v = (40.0 + (peak - 40.0) * fade * fade) as u8;
         ui.painter().circle_filled(rect.center(), 10.0, egui::Color32::from_rgb(v, v / 2, 30));
         if let Some(beat) = beat {
-            ui.label(format!("bar {} beat {} {}", beat.bar + 1, beat.in_bar, if beat.strong { "strong" } else { "weak" }));
+            ui.label(format!(
+                "bar {} beat {} {}",
+                beat.bar + 1,
+                beat.in_bar,
+                if beat.strong { "strong" } else { "weak" }
+            ));
         }
         ui.label(format!("dynamics {level}/5"));
         let (rect, _) = ui.allocate_exact_size(egui::vec2(60.0, 12.0), egui::Sense::hover());
         ui.painter().rect_filled(rect, 2.0, egui::Color32::from_gray(40));
-        let filled = egui::Rect::from_min_size(rect.min, egui::vec2(rect.width() * f32::from(level) / 5.0, rect.height()));
+        let filled =
+            egui::Rect::from_min_size(rect.min, egui::vec2(rect.width() * f32::from(level) / 5.0, rect.height()));
         ui.painter().rect_filled(filled, 2.0, egui::Color32::from_rgb(90, 200, 120));
     });
 }
@@ -128,8 +134,15 @@ fn dancer_strip(ui: &mut egui::Ui, entity: Entity, choreography: &Choreography, 
         };
         painter.rect_filled(r.shrink(0.5), 1.0, colour);
         if r.width() > 36.0 {
-            painter.text(r.left_center() + egui::vec2(2.0, 0.0), egui::Align2::LEFT_CENTER, &m.name, egui::FontId::monospace(9.0), egui::Color32::WHITE);
+            painter.text(
+                r.left_center() + egui::vec2(2.0, 0.0),
+                egui::Align2::LEFT_CENTER,
+                &m.name,
+                egui::FontId::monospace(9.0),
+                egui::Color32::WHITE,
+            );
         }
     }
-    painter.line_segment([egui::pos2(x(now), rect.top()), egui::pos2(x(now), rect.bottom())], (1.5, egui::Color32::RED));
+    painter
+        .line_segment([egui::pos2(x(now), rect.top()), egui::pos2(x(now), rect.bottom())], (1.5, egui::Color32::RED));
 }
