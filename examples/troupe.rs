@@ -129,6 +129,7 @@ mod scene {
     use bevy::asset::RenderAssetUsages;
     use bevy::camera::RenderTarget;
     use bevy::core_pipeline::tonemapping::Tonemapping;
+    use bevy::render::RenderPlugin;
     use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat, TextureUsages};
     use bevy::render::view::screenshot::{Screenshot, save_to_disk};
     use bevy::time::TimeUpdateStrategy;
@@ -164,6 +165,8 @@ mod scene {
             app.add_plugins((
                 DefaultPlugins
                     .set(WindowPlugin { primary_window: None, exit_condition: ExitCondition::DontExit, ..default() })
+                    // Every pipeline ready before the first frame, so no frame is written half-drawn.
+                    .set(RenderPlugin { synchronous_pipeline_compilation: true, ..default() })
                     .disable::<WinitPlugin>(),
                 ScheduleRunnerPlugin::run_loop(Duration::ZERO),
                 MusicDancePlugin { audio_output: AudioOutputMode::Silent, ..default() },
@@ -272,16 +275,25 @@ mod scene {
         }
     }
 
-    /// Jumps the song to `--from` once it plays.
+    /// Holds the song until every dancer has its timeline (the beat map may still be being
+    /// analysed), then jumps to `--from` and plays.
     fn seek_to_start(
         options: Res<Options>,
         mut writer: ResMut<FrameWriter>,
         mut songs: Query<(&SongClock, &mut SongPlayback)>,
+        dancers: Query<&Choreography>,
     ) {
         let Ok((clock, mut playback)) = songs.single_mut() else { return };
-        if !writer.started && clock.is_playing() {
+        if writer.started || !clock.is_playing() && !playback.is_paused() {
+            return;
+        }
+        let ready = !dancers.is_empty() && dancers.iter().all(|c| c.timeline().is_some());
+        if ready {
             playback.seek(options.from);
+            playback.resume();
             writer.started = true;
+        } else if !playback.is_paused() {
+            playback.pause();
         }
     }
 
@@ -292,7 +304,6 @@ mod scene {
         target: Res<Target>,
         mut writer: ResMut<FrameWriter>,
         clocks: Query<&SongClock>,
-        dancers: Query<&Choreography>,
         mut exit: MessageWriter<AppExit>,
     ) {
         if let Some(left) = &mut writer.draining {
@@ -304,8 +315,7 @@ mod scene {
             return;
         }
         let Ok(clock) = clocks.single() else { return };
-        let ready = dancers.iter().all(|c| c.timeline().is_some()) && !dancers.is_empty();
-        if !writer.started || !ready || clock.seconds() < options.from - 1e-6 {
+        if !writer.started || !clock.is_playing() || clock.seconds() < options.from - 1e-6 {
             return;
         }
         if clock.seconds() > options.to + 1e-6 || clock.state() == SongState::Finished {
