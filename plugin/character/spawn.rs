@@ -27,12 +27,15 @@ impl RigCache {
     }
 }
 
+/// New dancers that want the built-in character.
+type NewBuiltinDancers = (Added<Dancer>, Without<DancerRig>, Without<CustomCharacter>);
+
 /// Gives new dancers the built-in skeleton: joint entities in the skeleton's
 /// hierarchy, the root a child of the dancer, each at its rest offset.
 pub(crate) fn spawn_builtin_characters(
     mut commands: Commands,
     mut rigs: ResMut<RigCache>,
-    dancers: Query<(Entity, &Dancer), (Added<Dancer>, Without<DancerRig>, Without<CustomCharacter>)>,
+    dancers: Query<(Entity, &Dancer), NewBuiltinDancers>,
 ) {
     for (dancer_entity, dancer) in &dancers {
         let rig = rigs.rig(dancer.leg_length);

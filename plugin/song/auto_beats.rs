@@ -68,10 +68,10 @@ async fn find_beat_map(
     audio: Arc<Audio>,
     settings: AnalysisSettings,
 ) -> Result<(BeatMap, BeatMapOrigin), String> {
-    if let Some(path) = sidecar {
-        if let Some(map) = read_sidecar(&server, &path).await? {
-            return Ok((map, BeatMapOrigin::File(path)));
-        }
+    if let Some(path) = sidecar
+        && let Some(map) = read_sidecar(&server, &path).await?
+    {
+        return Ok((map, BeatMapOrigin::File(path)));
     }
     let started = Instant::now();
     let map = analyze(&audio, &settings).map_err(|error| format!("beat analysis failed: {error}"))?;

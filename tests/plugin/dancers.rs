@@ -109,7 +109,7 @@ fn pausing_freezes_and_seeking_moves_dancers() {
     }
     app.world_mut().get_mut::<SongPlayback>(song).unwrap().pause();
     app.update();
-    let frozen = app.world().get::<DancerControls>(dancers[0]).unwrap().0.clone();
+    let frozen = app.world().get::<DancerControls>(dancers[0]).unwrap().0;
     for _ in 0..60 {
         app.update();
         let now = &app.world().get::<DancerControls>(dancers[0]).unwrap().0;

@@ -1,6 +1,6 @@
 //! Editing a script while the song plays.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -24,7 +24,7 @@ fn asset_folder() -> PathBuf {
     dir
 }
 
-fn watching_app(dir: &PathBuf) -> App {
+fn watching_app(dir: &Path) -> App {
     let mut app = App::new();
     app.add_plugins((
         MinimalPlugins,
