@@ -143,6 +143,7 @@ impl Plugin for MusicDancePlugin {
                     dance::forget_changed_scripts,
                     dance::assign_timelines.run_if(dance::timelines_may_change),
                     dance::advance_dancers,
+                    dance::advance_props,
                 )
                     .chain()
                     .in_set(MusicDanceSystems::Choreography),

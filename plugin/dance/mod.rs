@@ -6,6 +6,7 @@ mod beats;
 mod dancer;
 mod messages;
 mod pose;
+mod props;
 mod script_assets;
 mod script_errors;
 mod styles;
@@ -18,6 +19,8 @@ pub use dancer::{Choreography, DanceSource, Dancer, DancerControls, DancerPose};
 pub use messages::{BeatMessage, DynamicsMessage, MoveEnded, MoveRef, MoveStart, MoveStarted};
 pub use pose::DancerRig;
 pub(crate) use pose::{solve_poses, write_joint_transforms};
+pub(crate) use props::advance_props;
+pub use props::{DanceProp, DanceProps};
 pub use script_assets::{
     DanceScript, DanceScriptLoader, GrooveScript, GrooveScriptLoader, ScriptLoadError, StandaloneScript,
     StandaloneScriptLoader, Troupe, TroupeLoader,

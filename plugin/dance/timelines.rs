@@ -7,8 +7,10 @@ use std::sync::Arc;
 
 use bevy::prelude::*;
 
-use super::{Choreography, DanceScript, DanceSource, DanceStyles, Dancer, GrooveScript, Troupe};
+use super::props::attach_props;
+use super::{Choreography, DanceProps, DanceScript, DanceSource, DanceStyles, Dancer, GrooveScript, Troupe};
 use crate::analysis::BeatMap;
+use crate::choreo::groove::SceneMotion;
 use crate::choreo::{CompileSettings, GrooveSettings, Timeline, compile, compile_groove};
 use crate::plugin::MusicDanceSettings;
 use crate::script::{DancePlan, GroovePlan};
@@ -42,6 +44,8 @@ enum Plan<'a> {
 #[derive(Resource, Default)]
 pub struct TimelineCache {
     timelines: HashMap<TimelineKey, Arc<Timeline>>,
+    /// The props' motion of groove dances, by the same key.
+    scenes: HashMap<TimelineKey, Arc<SceneMotion>>,
 }
 
 impl TimelineCache {
@@ -65,6 +69,7 @@ pub(crate) fn forget_changed_scripts(
     for event in grooves.read() {
         if let AssetEvent::Modified { id } | AssetEvent::Removed { id } = event {
             cache.timelines.retain(|key, _| key.script != ScriptId::Groove(*id));
+            cache.scenes.retain(|key, _| key.script != ScriptId::Groove(*id));
         }
     }
     for event in troupes.read() {
@@ -107,9 +112,9 @@ pub(crate) fn assign_timelines(
     grooves: Res<Assets<GrooveScript>>,
     beat_maps: Res<Assets<BeatMap>>,
     songs: Query<(Entity, &SongPlayer)>,
-    mut dancers: Query<(Entity, &Dancer, &mut Choreography)>,
+    mut dancers: Query<(Entity, &Dancer, &mut Choreography, Option<&DanceProps>)>,
 ) {
-    for (entity, dancer, mut choreography) in &mut dancers {
+    for (entity, dancer, mut choreography, props) in &mut dancers {
         let song = match dancer.song {
             Some(entity) => songs.get(entity).ok(),
             None => songs.iter().next(),
@@ -160,6 +165,7 @@ pub(crate) fn assign_timelines(
                         GrooveSettings { compile: compile_settings, seed: settings.seed, ..default() };
                     let (groove, warnings) = compile_groove(plan, beat_map, &styles.grooves, &groove_settings);
                     info!("groove compiled with RANDOM seed {}", groove.seed);
+                    cache.scenes.insert(key.clone(), Arc::new(groove.scene));
                     (groove.timeline, warnings)
                 }
             };
@@ -172,6 +178,11 @@ pub(crate) fn assign_timelines(
             cache.timelines.insert(key.clone(), timeline.clone());
             timeline
         };
+        if let Some(scene) = cache.scenes.get(&key)
+            && props.is_none_or(|p| !Arc::ptr_eq(&p.scene, scene))
+        {
+            attach_props(&mut commands, entity, scene.clone(), props);
+        }
         if choreography.timeline.is_none() {
             commands.entity(entity).insert(timeline.initial);
             choreography.timeline = Some(timeline);

@@ -162,4 +162,11 @@ fn a_groove_dancer_moves_on_the_beats_of_its_mapping_script() {
         app.update();
         assert_controls_match_timeline(&app, song, &[dancer]);
     }
+    // The drum and both drumsticks are child entities posed by the dance.
+    let props = app.world().get::<bevy_music_dance::dance::DanceProps>(dancer).unwrap().clone();
+    let names: Vec<String> = props.entities.iter().map(|&e| app.world().get::<Name>(e).unwrap().to_string()).collect();
+    assert_eq!(names, ["drum", "leftDrumStickGroup", "rightDrumStickGroup"]);
+    let stick = app.world().get::<Transform>(props.entities[1]).unwrap().translation;
+    assert_eq!(stick, Vec3::from_array(props.poses[1].position.to_array()));
+    assert!(stick.y > 0.5, "the stick is held in the hand, not on the floor: {stick}");
 }
