@@ -265,22 +265,28 @@ fn initial_state(settings: &CompileSettings, dims: &BodyDims) -> (FootState, Tra
             base,
         }
     });
+    standing_start(keys, settings.front, settings.constant_level, facing)
+}
+
+/// The state and tracks of a dancer standing still on `keys` (feet `[left, right]`) before
+/// its first move: shared by the Celtic and the groove compilers.
+pub(crate) fn standing_start(keys: [FootKey; 2], front: Side, level: u8, facing: f32) -> (FootState, Tracks) {
+    let state = FootState {
+        front,
+        planted: keys.map(|k| PlantedFoot { position: k.base, yaw: k.control.yaw }),
+        airborne: [false; 2],
+        level: level.clamp(1, 5),
+        facing,
+        lift_level: [None; 2],
+        long_step_level: None,
+        stance_centre: None,
+    };
     let tracks = Tracks {
         feet: keys.map(Track::new),
         jumps: Track::new((0.0, 0.0)),
         facing: Track::new(facing),
         twist: Track::new(0.0),
         offsets: Default::default(),
-    };
-    let state = FootState {
-        front: settings.front,
-        planted: feet.map(|(position, yaw)| PlantedFoot { position, yaw }),
-        airborne: [false; 2],
-        level: settings.constant_level.clamp(1, 5),
-        facing,
-        lift_level: [None; 2],
-        long_step_level: None,
-        stance_centre: None,
     };
     (state, tracks)
 }

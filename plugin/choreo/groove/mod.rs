@@ -30,14 +30,15 @@ pub use scene::{
 };
 pub use schedule::{Occurrence, RandomPick, occurrences, random_runs};
 
+use super::compile::standing_start;
 use super::compile::{CompileSettings, Warning};
-use super::foot_state::{FootState, PlantedFoot};
+use super::foot_state::FootState;
 use super::primitives::Tracks;
 use super::primitives::hiphop::{Flight, GrooveRegistry, MoveRequest, Performance};
 use super::timeline::{TimedMove, Timeline};
 use crate::analysis::BeatMap;
 use crate::motion::offset::{OffsetMotion, PoseOffset, swing};
-use crate::motion::track::{FootKey, JumpMotion, Track};
+use crate::motion::track::{FootKey, JumpMotion};
 use crate::motion::{BodyDims, ControlId, Controls, Side};
 use crate::script::{GrooveMove, GroovePlan, MusicAttribute, Pairing, PartRef};
 use crate::synth::Noise;
@@ -155,24 +156,7 @@ fn stance(dims: &BodyDims, position: Vec3, facing: f32, cs: &CompileSettings) ->
         control.yaw += facing;
         FootKey { control, base: control.position - control.forward() * dims.ball_forward }
     });
-    let state = FootState {
-        front: cs.front,
-        planted: keys.map(|k| PlantedFoot { position: k.base, yaw: k.control.yaw }),
-        airborne: [false; 2],
-        level: cs.constant_level.clamp(1, 5),
-        facing,
-        lift_level: [None; 2],
-        long_step_level: None,
-        stance_centre: None,
-    };
-    let tracks = Tracks {
-        feet: keys.map(Track::new),
-        jumps: Track::new((0.0, 0.0)),
-        facing: Track::new(facing),
-        twist: Track::new(0.0),
-        offsets: Default::default(),
-    };
-    (state, tracks)
+    standing_start(keys, cs.front, cs.constant_level, facing)
 }
 
 /// Sorts moves by start (stably) and keeps each `main` pointing at its major move.
