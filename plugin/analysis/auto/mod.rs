@@ -127,16 +127,7 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
         return Err(AnalysisError::Silent);
     }
 
-    let spectrum_config = spectrum::SpectrumConfig {
-        frame_rate: params.frame_rate,
-        window_seconds: params.window_seconds,
-        min_hz: params.min_hz,
-        max_hz: params.max_hz,
-        bands_per_octave: params.bands_per_octave,
-        bass_max_hz: params.bass_max_hz,
-        flux_lag: params.flux_lag,
-    };
-    let features = spectrum::analyze_frames(&audio.samples, audio.sample_rate, peak, &spectrum_config);
+    let features = spectrum::analyze_frames(&audio.samples, audio.sample_rate, peak, params);
     let fps = features.frame_rate;
     let novelty = normalised_novelty(&features.onset, fps).ok_or(AnalysisError::NoBeats)?;
 

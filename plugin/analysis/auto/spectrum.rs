@@ -7,25 +7,8 @@ use std::f64::consts::PI;
 use rustfft::FftPlanner;
 use rustfft::num_complex::Complex;
 
+use super::AutoParams;
 use super::kweight::KWeighting;
-
-/// Short-time analysis constants.
-#[derive(Clone, Copy, Debug)]
-pub struct SpectrumConfig {
-    /// Feature frames per second.
-    pub frame_rate: f64,
-    /// Analysis window length in seconds (rounded to a power of two in samples).
-    pub window_seconds: f64,
-    /// Lowest and highest frequency of the log-frequency filterbank, Hz.
-    pub min_hz: f64,
-    pub max_hz: f64,
-    /// Filterbank resolution.
-    pub bands_per_octave: f64,
-    /// Bands below this frequency feed the bass flux.
-    pub bass_max_hz: f64,
-    /// Frames between the two spectra whose difference is the flux.
-    pub flux_lag: usize,
-}
 
 /// The per-frame features. Frame `i` is centred on `i / frame_rate` seconds.
 #[derive(Clone, Debug, Default)]
@@ -44,7 +27,7 @@ pub struct Features {
 /// Computes the features of `samples` at `sample_rate`. `peak` is the largest
 /// absolute sample: the log compression is relative to it, so the onset curve
 /// does not depend on the recording level.
-pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &SpectrumConfig) -> Features {
+pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &AutoParams) -> Features {
     let rate = f64::from(sample_rate);
     let size = window_size(rate, config.window_seconds);
     let half = size / 2;
@@ -173,7 +156,7 @@ struct FilterBank {
 }
 
 impl FilterBank {
-    fn new(size: usize, rate: f64, config: &SpectrumConfig) -> Self {
+    fn new(size: usize, rate: f64, config: &AutoParams) -> Self {
         let max_hz = config.max_hz.min(rate / 2.0);
         let mut band_of_bin = vec![usize::MAX; size / 2 + 1];
         let mut count = 0;
@@ -214,8 +197,8 @@ impl FilterBank {
 mod tests {
     use super::*;
 
-    fn config() -> SpectrumConfig {
-        SpectrumConfig {
+    fn config() -> AutoParams {
+        AutoParams {
             frame_rate: 100.0,
             window_seconds: 0.046,
             min_hz: 30.0,
@@ -223,6 +206,7 @@ mod tests {
             bands_per_octave: 6.0,
             bass_max_hz: 200.0,
             flux_lag: 2,
+            ..AutoParams::default()
         }
     }
 
