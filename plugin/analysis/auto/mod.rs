@@ -5,15 +5,21 @@
 //!    level-independent, plus a bass-band flux and the K-weighted frame power;
 //! 2. an autocorrelation tempogram with a log-Gaussian tempo prior (Ellis 2007)
 //!    and a Viterbi path through it for the local tempo;
-//! 3. dynamic-programming beat tracking that follows that local tempo (Ellis 2007);
-//! 4. meter and bar phase from beat-synchronous bass accents and chord changes;
-//! 5. BS.1770 loudness quantised to levels 1..=5 relative to the song.
+//! 3. dynamic-programming beat tracking that follows that local tempo (Ellis 2007),
+//!    also run near 2/3 and 3/2 of that tempo: the sequence on more onset
+//!    strength wins (duple/triple level check);
+//! 4. a beat phase check: beats move by half a period when the positions between
+//!    them carry more onset energy in the full band and the kick/bass band together;
+//! 5. meter and bar phase from beat-synchronous bass accents and chord changes;
+//! 6. BS.1770 loudness quantised to levels 1..=5 relative to the song.
 //!
 //! See `docs/analysis.md` for the reasoning and measured accuracy.
 
 mod kweight;
+mod level;
 mod loudness;
 mod meter;
+mod phase;
 mod spectrum;
 mod tempo;
 #[cfg(test)]
@@ -40,6 +46,8 @@ pub struct AutoParams {
     pub bands_per_octave: f64,
     /// Upper edge of the bass bands used for the bar phase, Hz.
     pub bass_max_hz: f64,
+    /// Upper edge of the low band (kick drum, bass) that checks the beat phase, Hz.
+    pub phase_bass_hz: f64,
     /// Frames between the spectra differenced by the flux.
     pub flux_lag: usize,
     /// Seconds the onset curve lags the sound it responds to (subtracted from beat times).
@@ -76,6 +84,7 @@ impl Default for AutoParams {
             max_hz: 16_000.0,
             bands_per_octave: 6.0,
             bass_max_hz: 200.0,
+            phase_bass_hz: 100.0,
             flux_lag: 2,
             onset_latency: 0.0,
             min_bpm: 40.0,
@@ -143,7 +152,14 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
     };
     let estimate = tempo::estimate(&novelty, &tempo_config);
     let score = smooth(&novelty, estimate.period / 32.0);
-    let frames = tracker::track(&score, &estimate.local_period, params.tightness);
+    let frames = level::best_level(&score, &estimate.local_period, &estimate.tempogram, params.tightness);
+    let low = normalised_novelty(&features.low_onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
+    let phase_radius = ((estimate.period / 16.0).round() as usize).max(1);
+    let frames = if phase::prefers_half_shift(&novelty, &low, &frames, phase_radius) {
+        phase::shift_half(&frames, novelty.len())
+    } else {
+        frames
+    };
     if frames.len() < 2 {
         return Err(AnalysisError::NoBeats);
     }

@@ -18,6 +18,8 @@ pub struct Features {
     pub onset: Vec<f32>,
     /// The same flux summed over the bass bands only.
     pub bass_onset: Vec<f32>,
+    /// The flux of the bands below `phase_bass_hz` (kick drum and bass notes).
+    pub low_onset: Vec<f32>,
     /// Mean square of the K-weighted signal in the frame (BS.1770 weighting).
     pub k_power: Vec<f32>,
     /// Chroma: spectral power folded onto the 12 pitch classes, 12 values per frame.
@@ -56,6 +58,7 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
         frame_rate: config.frame_rate,
         onset: Vec::with_capacity(frames),
         bass_onset: Vec::with_capacity(frames),
+        low_onset: Vec::with_capacity(frames),
         k_power: Vec::with_capacity(frames),
         chroma: Vec::with_capacity(frames * 12),
     };
@@ -94,7 +97,7 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
             let slot = out.onset.len() % (lag + 1);
             let previous = (out.onset.len() + 1) % (lag + 1); // the spectrum `lag` frames back
             bands.log_magnitudes(p, &mut history[slot]);
-            let (mut flux, mut bass) = (0f32, 0f32);
+            let (mut flux, mut bass, mut low) = (0f32, 0f32, 0f32);
             if out.onset.len() >= lag {
                 for (b, (now, before)) in history[slot].iter().zip(&history[previous]).enumerate() {
                     let rise = (now - before).max(0.0);
@@ -102,10 +105,14 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
                     if b < bands.bass_count {
                         bass += rise;
                     }
+                    if b < bands.low_count {
+                        low += rise;
+                    }
                 }
             }
             out.onset.push(flux);
             out.bass_onset.push(bass);
+            out.low_onset.push(low);
             out.k_power.push(p.iter().zip(&k_gain).map(|(p, g)| p * g).sum());
             let mut chroma = [0f32; 12];
             for (p, &class) in p.iter().zip(&pitch_class) {
@@ -153,6 +160,7 @@ struct FilterBank {
     band_of_bin: Vec<usize>,
     count: usize,
     bass_count: usize,
+    low_count: usize,
 }
 
 impl FilterBank {
@@ -161,6 +169,7 @@ impl FilterBank {
         let mut band_of_bin = vec![usize::MAX; size / 2 + 1];
         let mut count = 0;
         let mut bass_count = 0;
+        let mut low_count = 0;
         let mut last_raw = None;
         for (k, slot) in band_of_bin.iter_mut().enumerate().skip(1) {
             let f = k as f64 * rate / size as f64;
@@ -175,10 +184,13 @@ impl FilterBank {
                 if f < config.bass_max_hz {
                     bass_count = count;
                 }
+                if f < config.phase_bass_hz {
+                    low_count = count;
+                }
             }
             *slot = count - 1;
         }
-        Self { band_of_bin, count, bass_count }
+        Self { band_of_bin, count, bass_count, low_count }
     }
 
     /// Log-compressed band magnitudes `ln(1 + sqrt(band power))` of one power spectrum.

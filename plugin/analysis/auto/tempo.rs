@@ -41,6 +41,39 @@ pub struct TempoEstimate {
     pub candidates: Vec<(f64, f64)>,
     /// Local beat period in frames at every frame of the onset curve.
     pub local_period: Vec<f32>,
+    /// The tempogram the local periods are read from, for paths within other ranges.
+    pub tempogram: Tempogram,
+}
+
+/// The comb-filtered autocorrelation of each window, weighted by the tempo prior.
+#[derive(Clone, Debug)]
+pub struct Tempogram {
+    /// One row of `lags` values per window.
+    rows: Vec<f32>,
+    lags: usize,
+    /// Frame at the centre of each window.
+    centres: Vec<usize>,
+    prior: Vec<f64>,
+    min_lag: usize,
+    max_lag: usize,
+    change_penalty: f64,
+    frames: usize,
+}
+
+impl Tempogram {
+    /// The local beat period (frames) at every frame along the best path through
+    /// the tempogram restricted to periods `shortest..=longest` frames.
+    pub fn local_period_within(&self, shortest: f64, longest: f64) -> Vec<f32> {
+        let lo = (shortest.floor() as usize).clamp(self.min_lag, self.max_lag);
+        let hi = (longest.ceil() as usize).clamp(lo, self.max_lag);
+        let path = viterbi_periods(&self.rows, self.lags, &self.prior, lo, hi, self.change_penalty);
+        interpolate_path(&path, &self.centres, self.frames)
+    }
+
+    /// The shortest and longest periods searched, frames.
+    pub fn lag_range(&self) -> (usize, usize) {
+        (self.min_lag, self.max_lag)
+    }
 }
 
 /// Estimates the tempo of `onset` (a normalised onset-strength curve).
@@ -118,9 +151,18 @@ pub fn estimate(onset: &[f32], config: &TempoConfig) -> TempoEstimate {
     candidates.sort_by(|a, b| b.1.total_cmp(&a.1));
     candidates.truncate(5);
 
-    let path = viterbi_periods(&tempogram, lags, &prior, min_lag, max_lag, config.change_penalty);
-    let local_period = interpolate_path(&path, &centres, onset.len());
-    TempoEstimate { period, candidates, local_period }
+    let tempogram = Tempogram {
+        rows: tempogram,
+        lags,
+        centres,
+        prior,
+        min_lag,
+        max_lag,
+        change_penalty: config.change_penalty,
+        frames: onset.len(),
+    };
+    let local_period = tempogram.local_period_within(min_lag as f64, max_lag as f64);
+    TempoEstimate { period, candidates, local_period, tempogram }
 }
 
 /// Indices of local maxima of `v` in `lo..=hi`.

@@ -1,0 +1,90 @@
+//! Beat phase check: a tracker that follows the loudest onsets can lock onto the
+//! off-beat when the snare and cymbals sit between the beats (a double-time
+//! backbeat). The kick drum and the bass mostly play on the beat (Goto 2001;
+//! Klapuri et al. 2006), so the tracked beats and the positions halfway between
+//! them are compared in the full band and in the low band, each as a log ratio
+//! of onset energy, with equal weight: the beats move by half a period when the
+//! sum says the in-between positions carry the beat.
+
+/// Whether the positions halfway between `beats` are the better beats, judged
+/// on the full-band and low-band onset curves (strongest value within `radius`
+/// frames of each position).
+pub fn prefers_half_shift(full: &[f32], low: &[f32], beats: &[usize], radius: usize) -> bool {
+    if beats.len() < 8 {
+        return false;
+    }
+    let log_ratio = |curve: &[f32]| {
+        let (mut on, mut between) = (0f64, 0f64);
+        for w in beats.windows(2) {
+            on += f64::from(peak_near(curve, w[0], radius));
+            between += f64::from(peak_near(curve, (w[0] + w[1]) / 2, radius));
+        }
+        // A small floor keeps a silent band from deciding alone.
+        let floor = 1e-3 * (beats.len() - 1) as f64;
+        ((on + floor) / (between + floor)).ln()
+    };
+    log_ratio(full) + log_ratio(low) < 0.0
+}
+
+/// The beats moved by half a period: the midpoints of consecutive beats, with
+/// one more half an interval after the last beat when it is inside `frames`.
+pub fn shift_half(beats: &[usize], frames: usize) -> Vec<usize> {
+    let mut out: Vec<usize> = beats.windows(2).map(|w| (w[0] + w[1]) / 2).collect();
+    if let [.., a, b] = beats {
+        let after = b + (b - a) / 2;
+        if after < frames {
+            out.push(after);
+        }
+    }
+    out
+}
+
+fn peak_near(curve: &[f32], at: usize, radius: usize) -> f32 {
+    let lo = at.saturating_sub(radius);
+    let hi = (at + radius + 1).min(curve.len());
+    curve.get(lo..hi).map_or(0.0, |w| w.iter().copied().fold(0.0, f32::max))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Beats every 50 frames from frame 20, and a curve with pulses of the given
+    /// heights on the beats and halfway between them.
+    fn groove(on_beat: f32, off_beat: f32) -> (Vec<f32>, Vec<usize>) {
+        let mut curve = vec![0f32; 2000];
+        let beats: Vec<usize> = (20..1970).step_by(50).collect();
+        for &b in &beats {
+            curve[b] = on_beat;
+            curve[b + 25] = off_beat;
+        }
+        (curve, beats)
+    }
+
+    #[test]
+    fn the_kick_on_the_beat_outweighs_a_louder_off_beat_snare() {
+        // Full band: the snare between the beats is 1.5 times louder than the beat.
+        let (full, beats) = groove(2.0, 3.0);
+        // Low band: the kick is on the tracked positions' midpoints, nothing on them.
+        let (low, _) = groove(0.0, 2.0);
+        assert!(prefers_half_shift(&full, &low, &beats, 3));
+        // Low band with the kick on the tracked beats: keep them.
+        let (low, _) = groove(2.0, 0.2);
+        assert!(!prefers_half_shift(&full, &low, &beats, 3));
+    }
+
+    #[test]
+    fn a_clear_beat_is_kept_and_short_lists_are_left_alone() {
+        let (full, beats) = groove(3.0, 1.0);
+        let (low, _) = groove(1.0, 1.2);
+        assert!(!prefers_half_shift(&full, &low, &beats, 3));
+        assert!(!prefers_half_shift(&full, &full, &beats[..5], 3));
+    }
+
+    #[test]
+    fn shifting_takes_the_midpoints_and_one_more_beat() {
+        assert_eq!(shift_half(&[10, 20, 30, 40], 100), vec![15, 25, 35, 45]);
+        assert_eq!(shift_half(&[10, 20, 30, 40], 44), vec![15, 25, 35]);
+        assert!(shift_half(&[10], 100).is_empty());
+    }
+}
