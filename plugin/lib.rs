@@ -6,7 +6,8 @@
 //!
 //! The pure pipeline (no bevy types) is in [`audio`], [`analysis`], [`script`],
 //! [`choreo`], [`motion`] and [`synth`]; the ECS side is [`MusicDancePlugin`]
-//! with the [`song`], [`dance`] and [`character`] modules.
+//! with the [`song`], [`dance`] and [`character`] modules. [`export`] bakes dances into
+//! BVH and glTF files.
 
 pub mod analysis;
 mod asset_file;
@@ -15,6 +16,7 @@ pub mod character;
 pub mod choreo;
 pub mod clock;
 pub mod dance;
+pub mod export;
 pub mod motion;
 #[cfg(feature = "panel")]
 mod panel;

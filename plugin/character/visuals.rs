@@ -1,11 +1,12 @@
-//! Meshes for the built-in character (the `render` feature): a capsule along
-//! every bone, a head, flat feet, ears when asked for. The meshes hang under the
-//! joint entities, so posing the joints moves them.
+//! Meshes for the built-in character (the `render` feature): one per solid of
+//! [`body_shapes`] (a capsule along every bone, a head, flat feet, ears when asked
+//! for), the same solids the glTF exporter writes. The meshes hang under the joint
+//! entities, so posing the joints moves them.
 
 use bevy::prelude::*;
 
 use crate::dance::DancerRig;
-use crate::motion::JointId;
+use crate::export::{BodyMaterial, ShapeKind, body_shapes};
 
 /// How a dancer with the built-in character looks. Optional: dancers without it
 /// get [`CharacterLook::default`].
@@ -19,7 +20,9 @@ pub struct CharacterLook {
 
 impl Default for CharacterLook {
     fn default() -> Self {
-        Self { body: Color::srgb(0.8, 0.25, 0.2), limbs: Color::srgb(0.9, 0.8, 0.7), ears: false }
+        let [r, g, b] = BodyMaterial::Body.srgb();
+        let [lr, lg, lb] = BodyMaterial::Limbs.srgb();
+        Self { body: Color::srgb(r, g, b), limbs: Color::srgb(lr, lg, lb), ears: false }
     }
 }
 
@@ -32,63 +35,34 @@ pub(crate) fn add_character_visuals(
 ) {
     for (dancer, rig, look) in &dancers {
         let look = look.cloned().unwrap_or_default();
-        let body = materials.add(StandardMaterial { base_color: look.body, perceptual_roughness: 0.7, ..default() });
-        let limbs = materials.add(StandardMaterial { base_color: look.limbs, perceptual_roughness: 0.8, ..default() });
+        let material = |base_color, part: BodyMaterial| StandardMaterial {
+            base_color,
+            perceptual_roughness: part.roughness(),
+            ..default()
+        };
+        let body = materials.add(material(look.body, BodyMaterial::Body));
+        let limbs = materials.add(material(look.limbs, BodyMaterial::Limbs));
         commands.entity(dancer).insert_if_new(Visibility::default());
         let skeleton = rig.rig.skeleton();
-        let scale = skeleton.dims.leg;
-        for (index, joint) in skeleton.joints.iter().enumerate() {
-            let entity = rig.joints[index];
-            commands.entity(entity).insert(Visibility::default());
-            let Some(parent) = joint.parent else { continue };
-            let id = JointId::ALL[index];
-            let is_ear = matches!(id, JointId::LeftEar | JointId::RightEar);
-            if is_ear && !look.ears {
-                continue;
-            }
-            let offset = Vec3::from_array(joint.rest_offset.to_array());
-            let length = offset.length();
-            if length < 1e-4 {
-                continue;
-            }
-            let torso = matches!(id, JointId::Spine | JointId::Chest | JointId::Neck);
-            let radius = if torso {
-                0.11 * scale
-            } else if is_ear {
-                0.025 * scale
-            } else {
-                0.045 * scale
+        for entity in &rig.joints {
+            commands.entity(*entity).insert(Visibility::default());
+        }
+        for shape in body_shapes(skeleton, look.ears) {
+            let mesh = match shape.kind {
+                ShapeKind::Capsule { radius, half_length } => meshes.add(Capsule3d { radius, half_length }),
+                ShapeKind::Cuboid { size } => meshes.add(Cuboid::from_size(size)),
+                ShapeKind::Sphere { radius } => meshes.add(Sphere::new(radius)),
             };
-            let material = if torso { body.clone() } else { limbs.clone() };
-            // A bone from the parent joint to this one, in the parent's frame.
-            let mesh = if matches!(id, JointId::LeftToes | JointId::RightToes) {
-                meshes.add(Cuboid::new(0.09 * scale, 0.05 * scale, length + 0.05 * scale))
-            } else {
-                meshes.add(Capsule3d::new(radius, (length - radius).max(0.0)))
-            };
-            let rotation = if matches!(id, JointId::LeftToes | JointId::RightToes) {
-                Quat::from_rotation_arc(Vec3::Z, Vec3::new(0.0, 0.0, offset.z.signum()))
-            } else {
-                Quat::from_rotation_arc(Vec3::Y, offset / length)
-            };
-            let at = if matches!(id, JointId::LeftToes | JointId::RightToes) {
-                Vec3::new(0.0, offset.y + 0.025 * scale, offset.z * 0.5)
-            } else {
-                offset * 0.5
+            let material = match shape.material {
+                BodyMaterial::Body => body.clone(),
+                BodyMaterial::Limbs => limbs.clone(),
             };
             commands.spawn((
                 Mesh3d(mesh),
                 MeshMaterial3d(material),
-                Transform::from_translation(at).with_rotation(rotation),
-                ChildOf(rig.joints[parent]),
+                Transform::from_translation(shape.translation).with_rotation(shape.rotation),
+                ChildOf(rig.joints[shape.joint.index()]),
             ));
         }
-        let head = rig.joints[JointId::Head.index()];
-        commands.spawn((
-            Mesh3d(meshes.add(Sphere::new(0.12 * scale))),
-            MeshMaterial3d(limbs),
-            Transform::from_xyz(0.0, 0.12 * scale, 0.0),
-            ChildOf(head),
-        ));
     }
 }

@@ -1,0 +1,147 @@
+//! Bakes every dancer of a troupe into files for Blender and Maya: the thesis's "bake IK
+//! keys" step, without Maya.
+//!
+//! ```text
+//! cargo run --release --example bake -- assets/troupes/reel.troupe assets/music/reel.wav --out out/bake [--fps 30]
+//! ```
+//!
+//! For each character of the master script it writes `<troupe>_character<N>.bvh` (the
+//! built-in skeleton and every frame of the song) and `<troupe>_character<N>.glb` (glTF 2.0:
+//! the skeleton, the built-in character's mesh skinned to it, and the animation). The beats
+//! come from `song.beats.ron` beside the song when there is one; else from `song.beats` (a
+//! beat list, with the song's loudness analysed for `DYNAMICS: on`); else the song is
+//! analysed. See docs/baking.md for axes, units and importing.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use bevy_music_dance::analysis::{self, AnalysisSettings, BeatMap, parse_beat_list};
+use bevy_music_dance::audio::{Audio, decode_song};
+use bevy_music_dance::choreo::style::StyleRegistry;
+use bevy_music_dance::choreo::{CompileSettings, PrimitiveRegistry, compile_troupe};
+use bevy_music_dance::export::{bake, write_bvh, write_glb};
+use bevy_music_dance::script::{FsSource, ResolveOptions, resolve_troupe};
+
+const USAGE: &str = "usage: bake SHOW.troupe SONG [--out DIR] [--fps N]
+
+  SHOW.troupe   a master script (its MAPPING names the dances)
+  SONG          the song it is danced to (WAV, OGG, FLAC or MP3)
+  --out         where to write the files (default out/bake)
+  --fps         frames per second of the baked keys (default 30)";
+
+struct Args {
+    troupe: PathBuf,
+    song: PathBuf,
+    out: PathBuf,
+    fps: f64,
+}
+
+fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
+    let (mut troupe, mut song, mut out, mut fps) = (None, None, PathBuf::from("out/bake"), 30.0);
+    while let Some(arg) = args.next() {
+        let mut value = |name: &str| args.next().ok_or_else(|| format!("{name} needs a value"));
+        match arg.as_str() {
+            "-h" | "--help" => return Err(USAGE.to_string()),
+            "--out" => out = PathBuf::from(value("--out")?),
+            "--fps" => {
+                let text = value("--fps")?;
+                fps = text
+                    .parse()
+                    .ok()
+                    .filter(|f: &f64| f.is_finite() && *f > 0.0)
+                    .ok_or(format!("--fps needs a positive number, not '{text}'"))?;
+            }
+            flag if flag.starts_with("--") => return Err(format!("unknown option {flag}\n{USAGE}")),
+            path if troupe.is_none() => troupe = Some(PathBuf::from(path)),
+            path if song.is_none() => song = Some(PathBuf::from(path)),
+            extra => return Err(format!("unexpected argument '{extra}'\n{USAGE}")),
+        }
+    }
+    match (troupe, song) {
+        (Some(troupe), Some(song)) => Ok(Args { troupe, song, out, fps }),
+        _ => Err(USAGE.to_string()),
+    }
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("{message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<(), String> {
+    let args = parse_args(std::env::args().skip(1))?;
+    let song_name = args.song.display().to_string();
+    let bytes = std::fs::read(&args.song).map_err(|e| format!("cannot read {song_name}: {e}"))?;
+    let audio = decode_song(&bytes, &song_name).map_err(|e| e.to_string())?.audio;
+    let duration = audio.duration();
+    let beats = beat_map(&args.song, &audio)?;
+    println!("{song_name}: {duration:.2} s, {} beats, {:.1} BPM", beats.beats.len(), beats.tempo.bpm);
+
+    let troupe_name = args.troupe.display().to_string();
+    let text = std::fs::read_to_string(&args.troupe).map_err(|e| format!("cannot read {troupe_name}: {e}"))?;
+    let plan = resolve_troupe(&troupe_name, &text, &FsSource, &StyleRegistry::builtin(), ResolveOptions::default());
+    if !plan.diagnostics.is_empty() {
+        eprintln!("{}", plan.render_diagnostics());
+    }
+    if plan.has_errors() {
+        return Err(format!("{troupe_name} has errors; nothing written"));
+    }
+    let characters = compile_troupe(&plan.value, &beats, &PrimitiveRegistry::celtic(), &CompileSettings::default());
+    for c in &characters {
+        for w in &c.warnings {
+            let place = w.origin.first().map(|o| format!("{}:{}:{}: ", o.file, o.line, o.column)).unwrap_or_default();
+            eprintln!("warning: character {}: {place}{}", c.id, w.message);
+        }
+    }
+
+    std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
+    let stem = args.troupe.file_stem().and_then(|s| s.to_str()).unwrap_or("troupe");
+    for c in &characters {
+        let clip = bake(&c.timeline, duration, args.fps).map_err(|e| format!("character {}: {e}", c.id))?;
+        let name = format!("{stem}_character{}", c.id);
+        let glb = write_glb(&clip, &name).map_err(|e| format!("{name}: {e}"))?;
+        let summary = format!(
+            "{} joints, {} frames at {} fps ({:.2} s), {} moves",
+            clip.skeleton.joints.len(),
+            clip.frames(),
+            args.fps,
+            clip.duration(),
+            c.timeline.moves.len()
+        );
+        write(&args.out.join(format!("{name}.bvh")), write_bvh(&clip).as_bytes(), &summary)?;
+        write(&args.out.join(format!("{name}.glb")), &glb, &summary)?;
+    }
+    Ok(())
+}
+
+/// The song's beats: its `.beats.ron`, else its `.beats` list with analysed loudness, else
+/// the analysis.
+fn beat_map(song: &Path, audio: &Audio) -> Result<BeatMap, String> {
+    let analyse = || analysis::analyze(audio, &AnalysisSettings::default()).map_err(|e| format!("analysis: {e}"));
+    let ron_path = song.with_extension("beats.ron");
+    if let Ok(text) = std::fs::read_to_string(&ron_path) {
+        println!("beats from {}", ron_path.display());
+        return ron::from_str(&text).map_err(|e| format!("{} is not a beat map: {e}", ron_path.display()));
+    }
+    let list_path = song.with_extension("beats");
+    if let Ok(text) = std::fs::read_to_string(&list_path) {
+        let listed = parse_beat_list(&text).map_err(|e| format!("{}: {e}", list_path.display()))?;
+        let mut map = BeatMap::from_listed_beats(&listed, audio.duration());
+        map.dynamics = analyse()?.dynamics;
+        println!("beats from {}, loudness analysed", list_path.display());
+        return Ok(map);
+    }
+    println!("no {} or {}: analysing the song", ron_path.display(), list_path.display());
+    analyse()
+}
+
+fn write(path: &Path, bytes: &[u8], summary: &str) -> Result<(), String> {
+    std::fs::write(path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    println!("wrote {} ({:.1} MB): {summary}", path.display(), bytes.len() as f64 / 1e6);
+    Ok(())
+}
