@@ -1,38 +1,85 @@
 //! Meter and bar phase from beat-synchronous cues (Goto 2001; Klapuri et al.
 //! 2006): bass onsets (kick drum, bass notes) mark the strong beats, and chords
 //! change on the downbeat. The meter (3 or 4 beats) is the one whose phases
-//! differ most.
+//! differ most; the position of each beat in the bar is a Viterbi path over bar
+//! positions, so a dropped or added beat shifts the labels only for a while.
 
-/// Meter and the index (into the beat list) of one downbeat.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct BarPhase {
-    pub beats_per_bar: u8,
-    /// Beat `first_downbeat` (and every `beats_per_bar`-th beat from it) is a downbeat.
-    pub first_downbeat: usize,
+/// Cost of a jump in the bar position (a dropped or added beat, an odd bar), in
+/// units of one beat's standardised evidence: a jump needs sustained evidence,
+/// many bars of it, not one loud fill.
+const JUMP_COST: f32 = 32.0;
+/// Weight of harmonic change against bass accents in a beat's evidence.
+const HARMONY_WEIGHT: f32 = 0.5;
+
+/// Beats per bar (3 or 4) from per-beat bass accents. `triple_bias` (> 1) is how
+/// much clearer a three-beat pattern must be than a four-beat one to be chosen:
+/// four is by far the most common meter.
+pub fn beats_per_bar(accents: &[f32], triple_bias: f32) -> u8 {
+    if accents.len() < 8 {
+        return 4;
+    }
+    let three = best_phase(accents, 3);
+    let four = best_phase(accents, 4);
+    if three > 0.0 && three > triple_bias * four.max(0.0) { 3 } else { 4 }
 }
 
-/// Chooses meter and bar phase from per-beat bass accents and harmonic change
-/// (one value of each per beat). `triple_bias` (> 1) is how much clearer a
-/// three-beat pattern must be than a four-beat one to be chosen: four is by far
-/// the most common meter. In four, the bass picks the strong beats (1 and 3)
-/// and, of those two phases, chords change more often on the one.
-pub fn bar_phase(accents: &[f32], harmonic_change: &[f32], triple_bias: f32) -> BarPhase {
-    if accents.len() < 8 {
-        return BarPhase { beats_per_bar: 4, first_downbeat: 0 };
+/// Position in the bar (0 = downbeat) of every beat. Each beat moves the
+/// position on by one, or jumps to any other at `JUMP_COST`. A beat's evidence
+/// for a position is its standardised bass accent when the position is strong
+/// (1 and 3 in four, the downbeat otherwise) plus, weighted by
+/// `HARMONY_WEIGHT`, its standardised harmonic change on the downbeat (and,
+/// in four, minus it on beat 3: chords change on the one).
+pub fn bar_positions(accents: &[f32], harmonic_change: &[f32], beats_per_bar: u8) -> Vec<u8> {
+    let m = usize::from(beats_per_bar.max(1));
+    let n = accents.len();
+    if n == 0 {
+        return Vec::new();
     }
-    let (three, phase3) = best_phase(accents, 3);
-    let (four, phase4) = best_phase(accents, 4);
-    if three > 0.0 && three > triple_bias * four.max(0.0) {
-        BarPhase { beats_per_bar: 3, first_downbeat: phase3 }
-    } else {
-        let strong = phase4 % 2;
-        let change_at = |phase: usize| {
-            let picked: Vec<f32> = harmonic_change.iter().skip(phase).step_by(4).copied().collect();
-            picked.iter().sum::<f32>() / picked.len().max(1) as f32
+    let a = standardised(accents);
+    let c = standardised(harmonic_change);
+    let evidence = |i: usize, k: usize| {
+        let accent = a[i];
+        let change = c.get(i).copied().unwrap_or(0.0);
+        let strong = if m == 4 { k.is_multiple_of(2) } else { k == 0 };
+        let harmony = match k {
+            0 => change,
+            2 if m == 4 => -change,
+            _ => 0.0,
         };
-        let first_downbeat = if change_at(strong + 2) > change_at(strong) { strong + 2 } else { strong };
-        BarPhase { beats_per_bar: 4, first_downbeat }
+        let bass = if strong { accent } else { 0.0 };
+        bass + HARMONY_WEIGHT * harmony
+    };
+    let argmax =
+        |v: &[f32]| v.iter().enumerate().fold((0, f32::NEG_INFINITY), |b, (j, &x)| if x > b.1 { (j, x) } else { b });
+    let mut score: Vec<f32> = (0..m).map(|k| evidence(0, k)).collect();
+    let mut next = vec![0f32; m];
+    let mut back = vec![0u8; n * m];
+    for i in 1..n {
+        let (jump_from, best) = argmax(&score);
+        for (k, slot) in next.iter_mut().enumerate() {
+            let on = (k + m - 1) % m;
+            let (from, value) =
+                if score[on] >= best - JUMP_COST { (on, score[on]) } else { (jump_from, best - JUMP_COST) };
+            *slot = value + evidence(i, k);
+            back[i * m + k] = from as u8;
+        }
+        std::mem::swap(&mut score, &mut next);
     }
+    let mut k = argmax(&score).0;
+    let mut positions = vec![0u8; n];
+    for i in (0..n).rev() {
+        positions[i] = k as u8;
+        k = usize::from(back[i * m + k]);
+    }
+    positions
+}
+
+/// `x` minus its mean, over its standard deviation (zeros when flat).
+fn standardised(x: &[f32]) -> Vec<f32> {
+    let n = x.len().max(1) as f32;
+    let mean = x.iter().sum::<f32>() / n;
+    let sd = (x.iter().map(|v| (v - mean).powi(2)).sum::<f32>() / n).sqrt();
+    x.iter().map(|v| if sd > 0.0 { (v - mean) / sd } else { 0.0 }).collect()
 }
 
 /// Harmonic change at each beat: one minus the cosine similarity of the mean
@@ -63,16 +110,16 @@ pub fn harmonic_change(chroma: &[f32], beats: &[usize]) -> Vec<f32> {
         .collect()
 }
 
-/// The phase (0..period) whose beats have the highest mean accent, and how far
-/// that mean stands above the mean of all beats.
-fn best_phase(accents: &[f32], period: usize) -> (f32, usize) {
+/// How far the mean accent of the best phase (0..period) stands above the mean
+/// of all beats.
+fn best_phase(accents: &[f32], period: usize) -> f32 {
     let mean_all = accents.iter().sum::<f32>() / accents.len().max(1) as f32;
     (0..period)
         .map(|phase| {
             let picked: Vec<f32> = accents.iter().skip(phase).step_by(period).copied().collect();
-            (picked.iter().sum::<f32>() / picked.len().max(1) as f32 - mean_all, phase)
+            picked.iter().sum::<f32>() / picked.len().max(1) as f32 - mean_all
         })
-        .fold((f32::NEG_INFINITY, 0), |best, x| if x.0 > best.0 { x } else { best })
+        .fold(f32::NEG_INFINITY, f32::max)
 }
 
 /// The strongest value of `curve` within `radius` frames of each beat.
@@ -91,18 +138,27 @@ pub fn accents_at(curve: &[f32], beats: &[usize], radius: usize) -> Vec<f32> {
 mod tests {
     use super::*;
 
+    /// Positions 0, 1, 2, ... counted from the beat at list index `downbeat`.
+    fn counted_from(downbeat: usize, per_bar: usize, n: usize) -> Vec<u8> {
+        (0..n).map(|i| ((i + per_bar - downbeat % per_bar) % per_bar) as u8).collect()
+    }
+
     #[test]
     fn four_four_with_downbeat_on_the_second_beat() {
+        // Strong bass on list positions 1 and 3 of each bar, chords change on 1.
         let pattern = [1.0, 3.0, 1.0, 2.0];
         let accents: Vec<f32> = (0..40).map(|i| pattern[i % 4]).collect();
-        assert_eq!(bar_phase(&accents, &[], 1.3), BarPhase { beats_per_bar: 4, first_downbeat: 1 });
+        let change: Vec<f32> = (0..40).map(|i| if i % 4 == 1 { 0.8 } else { 0.1 }).collect();
+        assert_eq!(beats_per_bar(&accents, 1.3), 4);
+        assert_eq!(bar_positions(&accents, &change, 4), counted_from(1, 4, 40));
     }
 
     #[test]
     fn three_four() {
         let pattern = [1.0, 1.0, 3.0];
         let accents: Vec<f32> = (0..42).map(|i| pattern[i % 3]).collect();
-        assert_eq!(bar_phase(&accents, &[], 1.3), BarPhase { beats_per_bar: 3, first_downbeat: 2 });
+        assert_eq!(beats_per_bar(&accents, 1.3), 3);
+        assert_eq!(bar_positions(&accents, &[], 3), counted_from(2, 3, 42));
     }
 
     #[test]
@@ -110,7 +166,29 @@ mod tests {
         // Bass equally strong on list positions 0 and 2; chords change on 2.
         let accents: Vec<f32> = (0..40).map(|i| if i % 2 == 0 { 2.0 } else { 1.0 }).collect();
         let change: Vec<f32> = (0..40).map(|i| if i % 4 == 2 { 0.8 } else { 0.1 }).collect();
-        assert_eq!(bar_phase(&accents, &change, 1.3), BarPhase { beats_per_bar: 4, first_downbeat: 2 });
+        assert_eq!(bar_positions(&accents, &change, 4), counted_from(2, 4, 40));
+    }
+
+    #[test]
+    fn a_dropped_beat_shifts_the_bar_positions_back_into_place() {
+        // 100 bars of 3-1-2-1 accents with chords on the one; one beat missing after bar 50.
+        let pattern = [3.0, 1.0, 2.0, 1.0];
+        let mut accents: Vec<f32> = (0..400).map(|i| pattern[i % 4]).collect();
+        let mut change: Vec<f32> = (0..400).map(|i| if i % 4 == 0 { 0.8 } else { 0.1 }).collect();
+        accents.remove(201);
+        change.remove(201);
+        let positions = bar_positions(&accents, &change, 4);
+        assert_eq!(&positions[..200], &counted_from(0, 4, 200)[..]);
+        // After the gap the list index is one behind the music.
+        let expected: Vec<u8> = (201..400).map(|i| (i % 4) as u8).collect();
+        assert_eq!(&positions[230..], &expected[30..]);
+    }
+
+    #[test]
+    fn flat_or_empty_evidence_is_fine() {
+        assert!(bar_positions(&[], &[], 4).is_empty());
+        assert_eq!(bar_positions(&[1.0; 10], &[0.0; 10], 4).len(), 10);
+        assert_eq!(beats_per_bar(&[1.0; 5], 1.3), 4);
     }
 
     #[test]

@@ -168,17 +168,19 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
     let bass = normalised_novelty(&features.bass_onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
     let bass_accents = meter::accents_at(&bass, &frames, radius);
     let change = meter::harmonic_change(&features.chroma, &frames);
-    let phase = meter::bar_phase(&bass_accents, &change, params.triple_meter_bias);
+    let per_bar = meter::beats_per_bar(&bass_accents, params.triple_meter_bias);
+    let positions = meter::bar_positions(&bass_accents, &change, per_bar);
     let strengths = beat_strengths(&score, &frames);
-    let per_bar = usize::from(phase.beats_per_bar);
-    let shift = (per_bar - phase.first_downbeat % per_bar) % per_bar;
+    let mut index = None;
     let beats: Vec<Beat> = frames
         .iter()
         .zip(&strengths)
-        .enumerate()
-        .map(|(i, (&f, &s))| {
+        .zip(&positions)
+        .map(|((&f, &s), &position)| {
             let time = (f as f64 / fps - params.onset_latency).clamp(0.0, duration);
-            Beat::in_meter(time, s, (i + shift) as u32, phase.beats_per_bar)
+            let number = next_index(index, u32::from(position), u32::from(per_bar));
+            index = Some(number);
+            Beat::in_meter(time, s, number, per_bar)
         })
         .collect();
 
@@ -289,6 +291,15 @@ fn smooth(x: &[f32], sigma: f64) -> Vec<f32> {
             acc
         })
         .collect()
+}
+
+/// The running beat number of a beat at `position` in its bar: the first number
+/// after the previous beat's with that position (a jump in position makes a
+/// short or long bar). The first beat's number is its position.
+fn next_index(previous: Option<u32>, position: u32, per_bar: u32) -> u32 {
+    let Some(previous) = previous else { return position };
+    let bar_start = previous - previous % per_bar;
+    if bar_start + position > previous { bar_start + position } else { bar_start + per_bar + position }
 }
 
 /// Beat strengths in 0..=1: the onset score at each beat over the 95th percentile.

@@ -2,7 +2,9 @@
 //! log-Gaussian perceptual tempo prior (Ellis 2007, after Moelants' preferred
 //! tempo near 120 BPM), gives the main tempo and its candidates; a Viterbi path
 //! through the tempogram with a penalty on tempo jumps gives the local beat period
-//! the beat tracker follows, so tempo changes are tracked.
+//! the beat tracker follows, so tempo changes are tracked. The path's prior is
+//! the perceptual one times the song's own tempo salience, so a section with a
+//! strong dotted or triplet pulse does not pull the path off the song's tempi.
 
 use rustfft::FftPlanner;
 use rustfft::num_complex::Complex;
@@ -45,7 +47,7 @@ pub struct TempoEstimate {
     pub tempogram: Tempogram,
 }
 
-/// The comb-filtered autocorrelation of each window, weighted by the tempo prior.
+/// The comb-filtered autocorrelation of each window and the prior of the local tempo.
 #[derive(Clone, Debug)]
 pub struct Tempogram {
     /// One row of `lags` values per window.
@@ -53,6 +55,7 @@ pub struct Tempogram {
     lags: usize,
     /// Frame at the centre of each window.
     centres: Vec<usize>,
+    /// Prior of the local period at each lag (perceptual prior × song salience).
     prior: Vec<f64>,
     min_lag: usize,
     max_lag: usize,
@@ -151,11 +154,17 @@ pub fn estimate(onset: &[f32], config: &TempoConfig) -> TempoEstimate {
     candidates.sort_by(|a, b| b.1.total_cmp(&a.1));
     candidates.truncate(5);
 
+    // The local tempo's prior: the perceptual prior times the song's own
+    // (prior-weighted) tempo salience, so a section leaves the tempi the song
+    // dwells on only when its own evidence is strong (an empirical prior).
+    let top = weighted.iter().copied().fold(0.0, f64::max);
+    let local_prior: Vec<f64> =
+        prior.iter().zip(&weighted).map(|(p, w)| if top > 0.0 { p * w.max(0.0) / top } else { *p }).collect();
     let tempogram = Tempogram {
         rows: tempogram,
         lags,
         centres,
-        prior,
+        prior: local_prior,
         min_lag,
         max_lag,
         change_penalty: config.change_penalty,

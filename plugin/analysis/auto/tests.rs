@@ -197,3 +197,19 @@ fn bundled_reel_with_its_tempo_change_and_bar_phase() {
     };
     assert!((after(&beat_times(&map)) / after(&truth) - 1.0).abs() < 0.01);
 }
+
+#[test]
+fn beat_numbers_follow_the_bar_positions_across_a_jump() {
+    let positions = [2u32, 3, 0, 1, 2, 0, 1];
+    let mut previous = None;
+    let numbers: Vec<u32> = positions
+        .iter()
+        .map(|&p| {
+            let n = super::next_index(previous, p, 4);
+            previous = Some(n);
+            n
+        })
+        .collect();
+    // A short bar (positions 0, 1, 2) before the jump back to a downbeat.
+    assert_eq!(numbers, vec![2, 3, 4, 5, 6, 8, 9]);
+}
