@@ -66,6 +66,21 @@ pub fn bone_rotation(from: Vec3, to: Vec3, length: f32, front: Vec3) -> Quat {
     Quat::from_mat3(&Mat3::from_cols(x, y, z))
 }
 
+/// The local rotation of a hinge joint (knee, elbow) below a bone whose rotation is
+/// `parent` (see [`bone_rotation`]): a turn about the parent's local X axis that points
+/// the child bone's local −Y along `dir` (unit). When `dir` lies in the parent's hinge
+/// plane — true of a two-bone solution, whose bones share the pole plane — the child's
+/// rotation `parent * hinge` is the one [`bone_rotation`] would give, without a second
+/// frame to build.
+pub fn hinge_rotation(parent: Quat, dir: Vec3) -> Quat {
+    let u = parent.inverse() * dir;
+    // Rx(φ) takes −Y to (0, −cos φ, −sin φ); (sin φ, 1 + cos φ) is the half angle's
+    // (sin, cos) scaled by 2 cos(φ/2), which is positive short of a fully folded hinge.
+    let (sin, cos) = (-u.z, -u.y);
+    let half = glam::Vec2::new(sin, 1.0 + cos).normalize_or(glam::Vec2::Y);
+    Quat::from_xyzw(half.x, 0.0, 0.0, half.y)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -103,6 +118,23 @@ mod tests {
         }
         let s = solve_two_bone(root, root, 0.5, 0.4, Vec3::Z);
         assert!(s.mid.is_finite() && s.end.is_finite());
+    }
+
+    #[test]
+    fn hinge_rotation_matches_a_second_bone_frame() {
+        let root = Vec3::new(0.1, 1.0, 0.0);
+        for (k, target) in
+            [Vec3::new(0.1, 0.2, 0.2), Vec3::new(0.3, 0.5, 0.4), Vec3::new(0.0, 0.9, 0.5), Vec3::new(-0.2, 0.15, -0.1)]
+                .into_iter()
+                .enumerate()
+        {
+            let pole = Quat::from_rotation_y(k as f32 * 0.7) * Vec3::Z;
+            let s = solve_two_bone(root, target, 0.47, 0.43, pole);
+            let upper = bone_rotation(root, s.mid, 0.47, pole);
+            let lower = bone_rotation(s.mid, s.end, 0.43, pole);
+            let hinged = upper * hinge_rotation(upper, (s.end - s.mid) / 0.43);
+            assert!(hinged.abs_diff_eq(lower, 1e-5) || hinged.abs_diff_eq(-lower, 1e-5), "{hinged} vs {lower}");
+        }
     }
 
     #[test]

@@ -4,7 +4,7 @@ use glam::{Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
 use super::controls::{Controls, Side, pitch_only, yaw_only, yaw_pitch};
-use super::ik::{bone_rotation, solve_two_bone};
+use super::ik::{bone_rotation, hinge_rotation, solve_two_bone};
 use super::skeleton::{JointId, Skeleton};
 
 /// A joint's rigid transform (no scale).
@@ -172,11 +172,11 @@ impl Rig {
             };
             let s = solve_two_bone(root, target, dims.thigh, dims.shin, pole);
             let thigh_rot = bone_rotation(root, s.mid, dims.thigh, pole);
-            let shin_rot = bone_rotation(s.mid, s.end, dims.shin, pole);
+            let knee_rot = hinge_rotation(thigh_rot, (s.end - s.mid) / dims.shin);
             let foot_in_pelvis = to_pelvis.rotation * foot_rot;
             set(hip, at(hip, thigh_rot));
-            set(knee, at(knee, thigh_rot.inverse() * shin_rot));
-            set(ankle, at(ankle, shin_rot.inverse() * foot_in_pelvis));
+            set(knee, at(knee, knee_rot));
+            set(ankle, at(ankle, (thigh_rot * knee_rot).inverse() * foot_in_pelvis));
             // Toes flat: undo the heel raise.
             set(toes, at(toes, raise.conjugate()));
         }
@@ -192,10 +192,10 @@ fn solve_arm(skeleton: &Skeleton, side: Side, hand: Vec3) -> ArmLocals {
     let root = offset(shoulder);
     let s = solve_two_bone(root, root + hand, upper, fore, Vec3::NEG_Z);
     let upper_rot = bone_rotation(root, s.mid, upper, Vec3::Z);
-    let fore_rot = bone_rotation(s.mid, s.end, fore, Vec3::Z);
+    let elbow_rot = hinge_rotation(upper_rot, (s.end - s.mid) / fore);
     let joints = [
         JointTransform { translation: root, rotation: upper_rot },
-        JointTransform { translation: offset(elbow), rotation: upper_rot.inverse() * fore_rot },
+        JointTransform { translation: offset(elbow), rotation: elbow_rot },
         JointTransform { translation: offset(wrist), rotation: Quat::IDENTITY },
     ];
     ArmLocals { hand, joints }
