@@ -92,6 +92,9 @@ fn run() -> Result<(), String> {
         return Err(format!("{troupe_name} has errors; nothing written"));
     }
     let characters = compile_troupe(&plan.value, &beats, &PrimitiveRegistry::celtic(), &CompileSettings::default());
+    if characters.is_empty() {
+        return Err(format!("{troupe_name} has no CHARACTER; nothing written"));
+    }
     for c in &characters {
         for w in &c.warnings {
             let place = w.origin.first().map(|o| format!("{}:{}:{}: ", o.file, o.line, o.column)).unwrap_or_default();
