@@ -9,9 +9,6 @@
 //! cargo bench --bench app_update --features animation-baseline
 //! ```
 
-use std::hint::black_box;
-
-use bevy::prelude::*;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
 #[path = "../tests/common/crowd.rs"]
@@ -25,12 +22,12 @@ fn bench(c: &mut Criterion) {
     for size in SIZES {
         group.throughput(Throughput::Elements(size as u64));
         let mut app = crowd::crowd_app(size, true);
-        group.bench_function(BenchmarkId::new("music_dance", size), |b| b.iter(|| black_box(app.update())));
+        group.bench_function(BenchmarkId::new("music_dance", size), |b| b.iter(|| app.update()));
         drop(app);
         #[cfg(feature = "animation-baseline")]
         {
             let mut app = baseline::animation_player_app(size);
-            group.bench_function(BenchmarkId::new("animation_player", size), |b| b.iter(|| black_box(app.update())));
+            group.bench_function(BenchmarkId::new("animation_player", size), |b| b.iter(|| app.update()));
         }
     }
     #[cfg(not(feature = "animation-baseline"))]
@@ -49,6 +46,8 @@ mod baseline {
     use bevy_music_dance::choreo::Timeline;
     use bevy_music_dance::motion::{Controls, JointTransform, Rig, Skeleton};
     use bevy_music_dance::prelude::*;
+
+    use bevy::prelude::*;
 
     use super::*;
 

@@ -33,7 +33,7 @@ pub use plugin::{MusicDancePlugin, MusicDanceSettings, MusicDanceSystems};
 /// Everything a game needs to get started.
 pub mod prelude {
     pub use crate::analysis::BeatMap;
-    pub use crate::character::CustomCharacter;
+    pub use crate::character::{CustomCharacter, NamedCharacter};
     pub use crate::choreo::FootState;
     pub use crate::dance::{
         BeatMessage, Choreography, DanceScript, DanceSource, DanceStyles, Dancer, DancerControls, DancerPose,

@@ -147,7 +147,10 @@ impl Plugin for MusicDancePlugin {
                 )
                     .chain()
                     .in_set(MusicDanceSystems::Choreography),
-                (dance::solve_poses, dance::write_joint_transforms).chain().in_set(MusicDanceSystems::Pose),
+                (dance::solve_poses, dance::write_joint_transforms, character::write_control_nodes)
+                    .chain()
+                    .in_set(MusicDanceSystems::Pose),
+                character::bind_named_characters.before(MusicDanceSystems::Choreography),
             ),
         );
         if self.spawn_builtin_character {

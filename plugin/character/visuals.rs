@@ -31,7 +31,7 @@ pub(crate) fn add_character_visuals(
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
-    dancers: Query<(Entity, &DancerRig, Option<&CharacterLook>), Added<DancerRig>>,
+    dancers: Query<(Entity, &DancerRig, Option<&CharacterLook>), (Added<DancerRig>, Without<super::CustomCharacter>)>,
 ) {
     for (dancer, rig, look) in &dancers {
         let look = look.cloned().unwrap_or_default();

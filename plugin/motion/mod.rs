@@ -1,6 +1,7 @@
 //! Curves, rig controls, primitive evaluation and inverse kinematics. Pure
 //! Rust, no bevy types.
 
+pub mod control_pose;
 pub mod controls;
 pub mod curve;
 pub mod dims;
@@ -10,6 +11,7 @@ pub mod rig;
 pub mod skeleton;
 pub mod track;
 
+pub use control_pose::control_transform;
 pub use controls::{
     ArmControl, ControlId, Controls, EarControl, FootControl, HeadControl, LocatorControl, Side, UpperBodyControl,
 };

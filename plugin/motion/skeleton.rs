@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use super::controls::Side;
 use super::dims::BodyDims;
+use super::rig::JointTransform;
 
 /// Every joint of the built-in character, in parent-before-child order. The value is
 /// the joint's index in [`Skeleton::joints`].
@@ -231,6 +232,18 @@ impl Skeleton {
     /// The index of the joint called `name`.
     pub fn find(&self, name: &str) -> Option<usize> {
         self.joints.iter().position(|j| j.name == name)
+    }
+
+    /// Joint `joint`'s transform in the dancer's stage space, composed from the local
+    /// transforms of it and its ancestors (identity for an index out of range).
+    pub fn world_transform(&self, joint: usize, local: &[JointTransform]) -> JointTransform {
+        let Some(mut world) = local.get(joint).copied() else { return JointTransform::IDENTITY };
+        let mut parent = self.joints.get(joint).and_then(|j| j.parent);
+        while let Some(p) = parent {
+            world = local.get(p).map_or(world, |l| l.mul(&world));
+            parent = self.joints[p].parent;
+        }
+        world
     }
 }
 

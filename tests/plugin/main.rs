@@ -6,4 +6,5 @@ mod auto_beats;
 mod clock;
 mod dancers;
 mod hot_reload;
+mod named_character;
 mod support;
