@@ -76,8 +76,8 @@ mod props {
         mut meshes: ResMut<Assets<Mesh>>,
         mut materials: ResMut<Assets<StandardMaterial>>,
     ) {
-        super::support::stage::lit_floor(&mut commands, &mut meshes, &mut materials, Vec2::new(12.0, 9.0));
-        commands.spawn(super::support::stage::camera(Vec3::new(2.2, 3.0, 5.6), Vec3::new(0.0, 0.75, 0.2)));
+        super::support::stage::lit_floor(&mut commands, &mut meshes, &mut materials, Vec2::new(24.0, 24.0));
+        commands.spawn(super::support::stage::camera(Vec3::new(0.6, 1.9, 3.7), Vec3::new(0.0, 0.7, 0.0)));
     }
 
     /// Gives each new prop its mesh: a drum on a stand, or a drumstick along the prop's +Z.
@@ -106,10 +106,11 @@ mod props {
                 ObjectKind::Drum { top, radius } => {
                     // The prop is the centre of the drum head; the shell hangs below it on a stand.
                     let depth = 0.45 * radius;
-                    let head = Cylinder::new(radius, 0.01);
-                    part(head.into(), material([0.92, 0.9, 0.84], 0.6), Transform::from_xyz(0.0, -0.005, 0.0));
+                    let head = Cylinder::new(radius, 0.006);
+                    part(head.into(), material([0.92, 0.9, 0.84], 0.6), Transform::from_xyz(0.0, -0.003, 0.0));
                     let shell = Cylinder::new(radius * 0.98, depth);
-                    part(shell.into(), material([0.75, 0.1, 0.12], 0.3), Transform::from_xyz(0.0, -depth / 2.0, 0.0));
+                    let below_head = Transform::from_xyz(0.0, -0.008 - depth / 2.0, 0.0);
+                    part(shell.into(), material([0.75, 0.1, 0.12], 0.3), below_head);
                     let pole = (top.y - depth).max(0.0);
                     let stand = Cylinder::new(0.015, pole);
                     let metal = material([0.6, 0.6, 0.62], 0.35);

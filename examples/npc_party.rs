@@ -160,7 +160,7 @@ fn setup(mut commands: Commands, assets: Res<AssetServer>, presentation: Res<Pre
     commands.entity(player).insert(Player);
     if presentation.is_scripted() {
         // Nobody at the keyboard: the player walks in by itself, then steps aside.
-        let points = vec![Vec2::new(-0.5, 3.1), Vec2::new(0.0, 2.5), Vec2::new(0.0, 1.3), Vec2::new(-1.0, 0.9)];
+        let points = vec![Vec2::new(-0.5, 3.1), Vec2::new(0.0, 2.5), Vec2::new(0.0, 1.4), Vec2::new(-2.5, 1.1)];
         commands.entity(player).insert(Route { face: Some(Vec2::new(0.2, -1.0)), ..Route::new(points, 1.4) });
     }
     for (name, late, waiting, spot, rgb) in PARTY_GOERS {
@@ -234,6 +234,7 @@ fn forward(transform: &Transform) -> Vec2 {
 /// When the player is inside the hall, the music starts and the party-goers go in.
 fn start_party(
     mut commands: Commands,
+    time: Res<Time>,
     started: Option<Res<PartyStarted>>,
     player: Single<&Transform, With<Player>>,
     mut songs: Query<&mut SongPlayback>,
@@ -248,21 +249,21 @@ fn start_party(
         playback.resume();
     }
     commands.insert_resource(PartyStarted);
-    info!("the player is in: music!");
+    info!("{:.2} s: the player is in, music!", time.elapsed_secs());
     let goers = party_goers.iter().filter_map(|(entity, npc)| Some((entity, npc.spot?)));
     for (k, (entity, spot)) in goers.enumerate() {
         // One after another through the door, then to their places, facing the front.
         let route =
-            Route { wait: 0.7 * k as f32, face: Some(Vec2::Y), ..Route::new(vec![DOOR_OUT, DOOR_IN, spot], 1.3) };
+            Route { wait: 0.9 * k as f32, face: Some(Vec2::Y), ..Route::new(vec![DOOR_OUT, DOOR_IN, spot], 1.3) };
         commands.entity(entity).insert(route);
     }
 }
 
 /// A party-goer that has reached its place starts dancing.
-fn join_dance(mut npcs: Query<(&Npc, &Route, &Gait, &mut Mode)>) {
+fn join_dance(time: Res<Time>, mut npcs: Query<(&Npc, &Route, &Gait, &mut Mode)>) {
     for (npc, route, gait, mut mode) in &mut npcs {
         if npc.spot.is_some() && *mode == Mode::Walking && route.done() && gait.speed < 0.05 {
-            info!("{} joins the dance", npc.name);
+            info!("{:.2} s: {} joins the dance", time.elapsed_secs(), npc.name);
             *mode = Mode::Dancing { blend: 0.0, anchor: None };
         }
     }
