@@ -44,51 +44,48 @@ fn timeline() -> Timeline {
     compile(&plan, &beats, &PrimitiveRegistry::celtic(), &CompileSettings::default()).0
 }
 
+/// What a dancer does with its sampled controls (a call through a pointer: a few
+/// nanoseconds against hundreds).
+type Solve<'a> = &'a dyn Fn(&Controls, &mut Pose);
+
+impl Troupe {
+    /// One 60 Hz frame: each dancer samples the timeline at its own song time `now + offset`,
+    /// then `solve` turns its controls into its pose.
+    fn frame(&mut self, timeline: &Timeline, now: f64, solve: impl Fn(&Controls, &mut Pose)) {
+        let end = timeline.end();
+        for ((controls, pose), offset) in self.controls.iter_mut().zip(&mut self.poses).zip(&self.offsets) {
+            timeline.sample_into((now + offset) % end, controls);
+            solve(controls, pose);
+        }
+        black_box(&self.poses);
+    }
+}
+
 fn bench(c: &mut Criterion) {
     let timeline = timeline();
     let rig = Rig::new(Skeleton::built_in(timeline.dims));
-    let end = timeline.end();
     let mut frame = 0u64;
     // Each iteration advances the song one 60 Hz frame.
     let mut next_time = move || {
         frame += 1;
         frame as f64 / 60.0
     };
+    // Controls only; every joint's local transform (what the ECS needs); locals plus
+    // stage-space transforms (export, debugging).
+    let solvers: [(&str, Solve); 3] = [
+        ("sample", &|_, _| {}),
+        ("sample_and_local_ik", &|c, pose| rig.solve_local_into(c, &mut pose.local)),
+        ("sample_and_ik", &|c, pose| rig.solve_into(c, pose)),
+    ];
     let mut group = c.benchmark_group("dancer_update");
     for size in SIZES {
-        let mut troupe = Troupe::new(size, &rig, end);
+        let mut troupe = Troupe::new(size, &rig, timeline.end());
         group.throughput(Throughput::Elements(size as u64));
-        group.bench_function(BenchmarkId::new("sample", size), |b| {
-            b.iter(|| {
-                let now = next_time();
-                for (c, offset) in troupe.controls.iter_mut().zip(&troupe.offsets) {
-                    timeline.sample_into((now + offset) % end, c);
-                }
-                black_box(&troupe.controls);
-            })
-        });
-        // What the ECS needs: every joint's local transform.
-        group.bench_function(BenchmarkId::new("sample_and_local_ik", size), |b| {
-            b.iter(|| {
-                let now = next_time();
-                for ((c, pose), offset) in troupe.controls.iter_mut().zip(&mut troupe.poses).zip(&troupe.offsets) {
-                    timeline.sample_into((now + offset) % end, c);
-                    rig.solve_local_into(c, &mut pose.local);
-                }
-                black_box(&troupe.poses);
-            })
-        });
-        // Locals plus stage-space transforms (export, debugging).
-        group.bench_function(BenchmarkId::new("sample_and_ik", size), |b| {
-            b.iter(|| {
-                let now = next_time();
-                for ((c, pose), offset) in troupe.controls.iter_mut().zip(&mut troupe.poses).zip(&troupe.offsets) {
-                    timeline.sample_into((now + offset) % end, c);
-                    rig.solve_into(c, pose);
-                }
-                black_box(&troupe.poses);
-            })
-        });
+        for (name, solve) in solvers {
+            group.bench_function(BenchmarkId::new(name, size), |b| {
+                b.iter(|| troupe.frame(&timeline, next_time(), solve))
+            });
+        }
     }
     group.finish();
 }
