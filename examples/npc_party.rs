@@ -238,7 +238,7 @@ fn start_party(
     started: Option<Res<PartyStarted>>,
     player: Single<&Transform, With<Player>>,
     mut songs: Query<&mut SongPlayback>,
-    party_goers: Query<(Entity, &Npc)>,
+    party_goers: Query<(Entity, &Npc, &Transform)>,
 ) {
     let at = player.translation.xz();
     let inside = at.x.abs() < HALL_X - 0.2 && at.y > HALL_BACK && at.y < HALL_FRONT - 0.2;
@@ -250,9 +250,13 @@ fn start_party(
     }
     commands.insert_resource(PartyStarted);
     info!("{:.2} s: the player is in, music!", time.elapsed_secs());
-    let goers = party_goers.iter().filter_map(|(entity, npc)| Some((entity, npc.spot?)));
-    for (k, (entity, spot)) in goers.enumerate() {
-        // One after another through the door, then to their places, facing the front.
+    // One after another through the door, nearest first, then to their places, facing the front.
+    let mut goers: Vec<_> = party_goers
+        .iter()
+        .filter_map(|(entity, npc, transform)| Some((entity, npc.spot?, transform.translation.xz().distance(DOOR_OUT))))
+        .collect();
+    goers.sort_by(|a, b| a.2.total_cmp(&b.2));
+    for (k, (entity, spot, _)) in goers.into_iter().enumerate() {
         let route =
             Route { wait: 0.9 * k as f32, face: Some(Vec2::Y), ..Route::new(vec![DOOR_OUT, DOOR_IN, spot], 1.3) };
         commands.entity(entity).insert(route);
