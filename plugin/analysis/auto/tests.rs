@@ -213,3 +213,51 @@ fn beat_numbers_follow_the_bar_positions_across_a_jump() {
     // A short bar (positions 0, 1, 2) before the jump back to a downbeat.
     assert_eq!(numbers, vec![2, 3, 4, 5, 6, 8, 9]);
 }
+
+#[test]
+fn a_double_time_backbeat_is_tracked_on_the_kick() {
+    // 105 BPM for 40 s: kick on every beat, a louder snare and hi-hat halfway between.
+    let rate = 22_050;
+    let period = 60.0 / 105.0;
+    let mut mix = crate::synth::Mix::new(40.0, rate, 7);
+    let kicks: Vec<f64> = (0..68).map(|i| 0.5 + f64::from(i) * period).collect();
+    for &t in &kicks {
+        mix.kick(t, 0.5);
+        mix.snare(t + period / 2.0, 0.9);
+        mix.hat(t + period / 2.0, 0.6);
+    }
+    let map = analyze(&Audio::new(mix.samples, rate), &AutoParams::default()).unwrap();
+    let scores = score_beats(&kicks, &beat_times(&map));
+    assert!(scores.f_measure >= 0.95, "{scores:?}");
+}
+
+#[test]
+fn a_three_three_two_kick_pattern_keeps_the_beat() {
+    // 150 BPM, 4/4, for 40 s: loud kicks on eighths 1, 4 and 7 of each bar (3+3+2), a soft
+    // snare on beats 2 and 4, hi-hats on every eighth. The kicks make a 100 BPM dotted
+    // pulse: the level check must not trade the beat for it.
+    let rate = 22_050;
+    let beat = 60.0 / 150.0;
+    let mut mix = crate::synth::Mix::new(40.0, rate, 3);
+    let mut beats = Vec::new();
+    for bar in 0..24 {
+        let start = 0.5 + f64::from(bar) * 4.0 * beat;
+        for eighth in 0..8 {
+            let t = start + f64::from(eighth) * beat / 2.0;
+            if [0, 3, 6].contains(&eighth) {
+                mix.kick(t, 0.8);
+            }
+            if eighth == 2 || eighth == 6 {
+                mix.snare(t, 0.4);
+            }
+            mix.hat(t, 0.3);
+            if eighth % 2 == 0 {
+                beats.push(t);
+            }
+        }
+    }
+    let map = analyze(&Audio::new(mix.samples, rate), &AutoParams::default()).unwrap();
+    assert!((map.tempo.bpm - 150.0).abs() < 2.0, "{}", map.tempo.bpm);
+    let scores = score_beats(&beats, &beat_times(&map));
+    assert!(scores.f_measure >= 0.95, "{scores:?}");
+}
