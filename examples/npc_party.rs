@@ -162,6 +162,8 @@ fn setup(mut commands: Commands, assets: Res<AssetServer>, presentation: Res<Pre
         // Nobody at the keyboard: the player walks in by itself, then steps aside.
         let points = vec![Vec2::new(-0.5, 3.1), Vec2::new(0.0, 2.5), Vec2::new(0.0, 1.4), Vec2::new(-2.5, 1.1)];
         commands.entity(player).insert(Route { face: Some(Vec2::new(0.2, -1.0)), ..Route::new(points, 1.4) });
+    } else {
+        info!("you are the one in white: walk into the hall with the arrow keys or WASD");
     }
     for (name, late, waiting, spot, rgb) in PARTY_GOERS {
         let npc = character(&mut commands, late, waiting, rgb);
