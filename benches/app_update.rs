@@ -3,7 +3,8 @@
 //! → joint `Transform`s → Bevy's transform propagation), and — with the
 //! `animation-baseline` feature — the same numbers of characters with the same skeleton
 //! played by Bevy's own `AnimationPlayer`/`AnimationGraph` from a clip baked from the same
-//! dance (what a Bevy user would use instead). Both apps are identical otherwise.
+//! dance (what a Bevy user would use instead). Both apps are identical otherwise. The dance
+//! is also measured without transform propagation: the plugin's own cost.
 //!
 //! ```text
 //! cargo bench --bench app_update --features animation-baseline
@@ -21,9 +22,10 @@ fn bench(c: &mut Criterion) {
     group.sample_size(20);
     for size in SIZES {
         group.throughput(Throughput::Elements(size as u64));
-        let mut app = crowd::crowd_app(size, true);
-        group.bench_function(BenchmarkId::new("music_dance", size), |b| b.iter(|| app.update()));
-        drop(app);
+        for (name, propagate) in [("music_dance", true), ("music_dance_without_propagation", false)] {
+            let mut app = crowd::crowd_app(size, propagate);
+            group.bench_function(BenchmarkId::new(name, size), |b| b.iter(|| app.update()));
+        }
         #[cfg(feature = "animation-baseline")]
         {
             let mut app = baseline::animation_player_app(size);
