@@ -26,12 +26,15 @@ impl Default for CharacterLook {
     }
 }
 
+/// Dancers with the built-in character that just got their rig.
+type NewBuiltinRigs = (Added<DancerRig>, Without<super::CustomCharacter>);
+
 /// Adds meshes under the joints of every dancer that just got its rig.
 pub(crate) fn add_character_visuals(
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
-    dancers: Query<(Entity, &DancerRig, Option<&CharacterLook>), (Added<DancerRig>, Without<super::CustomCharacter>)>,
+    dancers: Query<(Entity, &DancerRig, Option<&CharacterLook>), NewBuiltinRigs>,
 ) {
     for (dancer, rig, look) in &dancers {
         let look = look.cloned().unwrap_or_default();

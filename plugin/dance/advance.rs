@@ -5,31 +5,46 @@ use bevy::prelude::*;
 
 use super::{Choreography, Dancer, DancerControls, MoveEnded, MoveRef, MoveStart, MoveStarted};
 use crate::choreo::{FootState, Timeline};
+use crate::motion::{BodyDims, Controls};
 use crate::song::{SongClock, SongPlayer};
 
 /// A frame never advances the song more than this (Bevy clamps frame time to 250 ms);
 /// a bigger step is a seek, whose skipped moves are not reported.
 const SEEK_STEP: f64 = 0.3;
 
+/// How far a waiting dancer's toes turn out, radians.
+const WAITING_TURN_OUT: f32 = 0.25;
+
 /// Samples each dancer's timeline at its song's time. Allocates nothing per frame.
 pub(crate) fn advance_dancers(
     mut commands: Commands,
     songs: Query<&SongClock, With<SongPlayer>>,
-    mut dancers: Query<(Entity, &Dancer, &mut Choreography, &mut DancerControls, &mut FootState)>,
+    mut dancers: Query<(Entity, &Dancer, &mut Choreography, &mut DancerControls, Option<&mut FootState>)>,
     mut started: MessageWriter<MoveStarted>,
     mut ended: MessageWriter<MoveEnded>,
 ) {
     let first_song = songs.iter().next();
-    for (entity, dancer, mut choreography, mut controls, mut feet) in &mut dancers {
+    for (entity, dancer, mut choreography, mut controls, feet) in &mut dancers {
         let clock = match dancer.song {
             Some(song) => songs.get(song).ok(),
             None => first_song,
         };
-        let Some(clock) = clock else { continue };
+        // Until it has a song and a compiled dance (the beat map may still be being
+        // analysed) a dancer stands.
+        let stand = |controls: &mut DancerControls| {
+            controls.0 = Controls::standing(&BodyDims::from_leg_length(dancer.leg_length), WAITING_TURN_OUT);
+        };
+        let Some(clock) = clock else {
+            stand(&mut controls);
+            continue;
+        };
         let (time, previous) = (clock.seconds(), clock.previous_seconds());
         let choreography = &mut *choreography;
         take_pending_at_boundary(choreography, time);
-        let Some(timeline) = choreography.timeline.clone() else { continue };
+        let Some(timeline) = choreography.timeline.clone() else {
+            stand(&mut controls);
+            continue;
+        };
         if choreography.fresh || time < previous || time - previous > SEEK_STEP {
             // A new dance, or a seek: start counting from here without reporting the past.
             let baseline = if choreography.fresh && time >= previous { previous } else { time };
@@ -55,7 +70,10 @@ pub(crate) fn advance_dancers(
             choreography.next_to_end += 1;
         }
         timeline.sample_into(time, &mut controls.0);
-        *feet = *timeline.foot_state_at(time);
+        // The foot state arrives with the dancer's first timeline.
+        if let Some(mut feet) = feet {
+            *feet = *timeline.foot_state_at(time);
+        }
         choreography.time = time;
     }
 }

@@ -170,3 +170,21 @@ fn a_groove_dancer_moves_on_the_beats_of_its_mapping_script() {
     assert_eq!(stick, Vec3::from_array(props.poses[1].position.to_array()));
     assert!(stick.y > 0.5, "the stick is held in the hand, not on the floor: {stick}");
 }
+
+#[test]
+fn a_dancer_stands_until_its_dance_is_ready() {
+    let mut app = app();
+    let troupe: Handle<Troupe> = app.world().resource::<AssetServer>().load("troupes/reel.troupe");
+    // No song yet: nothing to dance to.
+    let dancer = app.world_mut().spawn(Dancer::character(troupe, 1).with_leg_length(0.8)).id();
+    for _ in 0..3 {
+        app.update();
+    }
+    assert!(app.world().get::<Choreography>(dancer).unwrap().timeline().is_none());
+    let controls = app.world().get::<DancerControls>(dancer).unwrap().0;
+    let dims = bevy_music_dance::motion::BodyDims::from_leg_length(0.8);
+    assert!((controls.upper_body.position.y - dims.pelvis_height).abs() < 1e-6);
+    let gap = controls.left_leg.position.x - controls.right_leg.position.x;
+    assert!(gap > dims.hip_half_width, "feet apart under the hips: {gap}");
+    assert!(controls.left_leg.position.y.abs() < 1e-6 && controls.right_leg.position.y.abs() < 1e-6);
+}
