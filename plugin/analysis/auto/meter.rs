@@ -8,8 +8,9 @@
 /// units of one beat's standardised evidence: a jump needs sustained evidence,
 /// many bars of it, not one loud fill.
 const JUMP_COST: f32 = 32.0;
-/// Weight of harmonic change against bass accents in a beat's evidence.
-const HARMONY_WEIGHT: f32 = 0.5;
+/// Weight of harmonic change against bass accents in a beat's evidence: equal,
+/// both being standardised.
+const HARMONY_WEIGHT: f32 = 1.0;
 
 /// Beats per bar (3 or 4) from per-beat bass accents. `triple_bias` (> 1) is how
 /// much clearer a three-beat pattern must be than a four-beat one to be chosen:
@@ -27,8 +28,8 @@ pub fn beats_per_bar(accents: &[f32], triple_bias: f32) -> u8 {
 /// position on by one, or jumps to any other at `JUMP_COST`. A beat's evidence
 /// for a position is its standardised bass accent when the position is strong
 /// (1 and 3 in four, the downbeat otherwise) plus, weighted by
-/// `HARMONY_WEIGHT`, its standardised harmonic change on the downbeat (and,
-/// in four, minus it on beat 3: chords change on the one).
+/// `HARMONY_WEIGHT`, its standardised harmonic change when the position is the
+/// downbeat (chords change on the one).
 pub fn bar_positions(accents: &[f32], harmonic_change: &[f32], beats_per_bar: u8) -> Vec<u8> {
     let m = usize::from(beats_per_bar.max(1));
     let n = accents.len();
@@ -41,11 +42,7 @@ pub fn bar_positions(accents: &[f32], harmonic_change: &[f32], beats_per_bar: u8
         let accent = a[i];
         let change = c.get(i).copied().unwrap_or(0.0);
         let strong = if m == 4 { k.is_multiple_of(2) } else { k == 0 };
-        let harmony = match k {
-            0 => change,
-            2 if m == 4 => -change,
-            _ => 0.0,
-        };
+        let harmony = if k == 0 { change } else { 0.0 };
         let bass = if strong { accent } else { 0.0 };
         bass + HARMONY_WEIGHT * harmony
     };

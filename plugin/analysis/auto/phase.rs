@@ -27,9 +27,16 @@ pub fn prefers_half_shift(full: &[f32], low: &[f32], beats: &[usize], radius: us
 }
 
 /// The beats moved by half a period: the midpoints of consecutive beats, with
-/// one more half an interval after the last beat when it is inside `frames`.
+/// one more half an interval before the first and after the last beat when
+/// they fall inside `0..frames`.
 pub fn shift_half(beats: &[usize], frames: usize) -> Vec<usize> {
-    let mut out: Vec<usize> = beats.windows(2).map(|w| (w[0] + w[1]) / 2).collect();
+    let mut out = Vec::with_capacity(beats.len() + 1);
+    if let [a, b, ..] = beats
+        && let Some(before) = a.checked_sub((b - a) / 2)
+    {
+        out.push(before);
+    }
+    out.extend(beats.windows(2).map(|w| (w[0] + w[1]) / 2));
     if let [.., a, b] = beats {
         let after = b + (b - a) / 2;
         if after < frames {
@@ -82,9 +89,10 @@ mod tests {
     }
 
     #[test]
-    fn shifting_takes_the_midpoints_and_one_more_beat() {
-        assert_eq!(shift_half(&[10, 20, 30, 40], 100), vec![15, 25, 35, 45]);
-        assert_eq!(shift_half(&[10, 20, 30, 40], 44), vec![15, 25, 35]);
+    fn shifting_takes_the_midpoints_and_one_more_beat_at_each_end() {
+        assert_eq!(shift_half(&[10, 20, 30, 40], 100), vec![5, 15, 25, 35, 45]);
+        assert_eq!(shift_half(&[4, 20, 36], 100), vec![12, 28, 44]);
+        assert_eq!(shift_half(&[10, 20, 30, 40], 44), vec![5, 15, 25, 35]);
         assert!(shift_half(&[10], 100).is_empty());
     }
 }
