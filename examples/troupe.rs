@@ -55,6 +55,6 @@ fn setup(mut commands: Commands, assets: Res<AssetServer>) {
 /// The lit floor and the camera.
 #[cfg(feature = "render")]
 fn stage(mut commands: Commands, mut meshes: ResMut<Assets<Mesh>>, mut materials: ResMut<Assets<StandardMaterial>>) {
-    support::stage::lit_floor(&mut commands, &mut meshes, &mut materials, Vec2::new(14.0, 12.0));
-    commands.spawn(support::stage::camera(Vec3::new(0.0, 4.2, 11.5), Vec3::new(0.0, 0.9, 0.0)));
+    support::stage::lit_floor(&mut commands, &mut meshes, &mut materials, Vec2::new(24.0, 20.0));
+    commands.spawn(support::stage::camera(Vec3::new(0.0, 3.0, 8.2), Vec3::new(0.0, 0.7, 0.0)));
 }
