@@ -76,16 +76,7 @@ mod tests {
         for t in (15..3000).step_by(30) {
             score[t] = 1.0;
         }
-        let config = crate::analysis::auto::tempo::TempoConfig {
-            frame_rate: 100.0,
-            min_bpm: 40.0,
-            max_bpm: 240.0,
-            prior_bpm: 120.0,
-            prior_octaves: 1.0,
-            window_seconds: 8.0,
-            hop_seconds: 1.0,
-            change_penalty: 2.0,
-        };
+        let config = crate::analysis::auto::tempo::tests::config();
         let tempogram = crate::analysis::auto::tempo::estimate(&score, &config).tempogram;
         let beats = best_level(&score, &vec![45.0; 3000], &tempogram, 100.0);
         assert_eq!(median_period(&beats), Some(30.0));

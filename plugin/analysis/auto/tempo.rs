@@ -264,10 +264,11 @@ fn interpolate_path(path: &[f64], centres: &[usize], frames: usize) -> Vec<f32> 
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn config() -> TempoConfig {
+    /// The tempo estimator's settings at 100 onset frames a second, for tests.
+    pub(crate) fn config() -> TempoConfig {
         TempoConfig {
             frame_rate: 100.0,
             min_bpm: 40.0,
