@@ -25,6 +25,8 @@ struct Troupe {
     controls: Vec<Controls>,
     poses: Vec<Pose>,
     offsets: Vec<f64>,
+    /// When the dance ends (dancers loop it).
+    end: f64,
 }
 
 impl Troupe {
@@ -33,6 +35,7 @@ impl Troupe {
             controls: vec![Controls::default(); size],
             poses: vec![Pose::new(rig.skeleton()); size],
             offsets: (0..size).map(|i| (i as f64 * 0.0173) % end).collect(),
+            end,
         }
     }
 }
@@ -52,7 +55,7 @@ impl Troupe {
     /// One 60 Hz frame: each dancer samples the timeline at its own song time `now + offset`,
     /// then `solve` turns its controls into its pose.
     fn frame(&mut self, timeline: &Timeline, now: f64, solve: impl Fn(&Controls, &mut Pose)) {
-        let end = timeline.end();
+        let end = self.end;
         for ((controls, pose), offset) in self.controls.iter_mut().zip(&mut self.poses).zip(&self.offsets) {
             timeline.sample_into((now + offset) % end, controls);
             solve(controls, pose);
