@@ -22,35 +22,37 @@ use bevy_music_dance::choreo::{CompileSettings, PrimitiveRegistry, compile_troup
 use bevy_music_dance::export::{bake, write_bvh, write_glb};
 use bevy_music_dance::script::{FsSource, ResolveOptions, resolve_troupe};
 
-const USAGE: &str = "usage: bake SHOW.troupe SONG [--out DIR] [--fps N]
+const USAGE: &str = "usage: bake SHOW.troupe SONG [--out DIR] [--fps N] [--seconds S]
 
   SHOW.troupe   a master script (its MAPPING names the dances)
   SONG          the song it is danced to (WAV, OGG, FLAC or MP3)
   --out         where to write the files (default out/bake)
-  --fps         frames per second of the baked keys (default 30)";
+  --fps         frames per second of the baked keys (default 30)
+  --seconds     bake only the first S seconds (0: a character in its first pose)";
 
 struct Args {
     troupe: PathBuf,
     song: PathBuf,
     out: PathBuf,
     fps: f64,
+    seconds: Option<f64>,
 }
 
 fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
-    let (mut troupe, mut song, mut out, mut fps) = (None, None, PathBuf::from("out/bake"), 30.0);
+    let (mut troupe, mut song, mut out, mut fps, mut seconds) = (None, None, PathBuf::from("out/bake"), 30.0, None);
+    let number = |flag: &str, text: String, positive: bool| {
+        text.parse()
+            .ok()
+            .filter(|x: &f64| x.is_finite() && (*x > 0.0 || !positive && *x == 0.0))
+            .ok_or(format!("{flag} needs a {} number, not '{text}'", if positive { "positive" } else { "non-negative" }))
+    };
     while let Some(arg) = args.next() {
         let mut value = |name: &str| args.next().ok_or_else(|| format!("{name} needs a value"));
         match arg.as_str() {
             "-h" | "--help" => return Err(USAGE.to_string()),
             "--out" => out = PathBuf::from(value("--out")?),
-            "--fps" => {
-                let text = value("--fps")?;
-                fps = text
-                    .parse()
-                    .ok()
-                    .filter(|f: &f64| f.is_finite() && *f > 0.0)
-                    .ok_or(format!("--fps needs a positive number, not '{text}'"))?;
-            }
+            "--fps" => fps = number("--fps", value("--fps")?, true)?,
+            "--seconds" => seconds = Some(number("--seconds", value("--seconds")?, false)?),
             flag if flag.starts_with("--") => return Err(format!("unknown option {flag}\n{USAGE}")),
             path if troupe.is_none() => troupe = Some(PathBuf::from(path)),
             path if song.is_none() => song = Some(PathBuf::from(path)),
@@ -58,7 +60,7 @@ fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
         }
     }
     match (troupe, song) {
-        (Some(troupe), Some(song)) => Ok(Args { troupe, song, out, fps }),
+        (Some(troupe), Some(song)) => Ok(Args { troupe, song, out, fps, seconds }),
         _ => Err(USAGE.to_string()),
     }
 }
@@ -78,9 +80,9 @@ fn run() -> Result<(), String> {
     let song_name = args.song.display().to_string();
     let bytes = std::fs::read(&args.song).map_err(|e| format!("cannot read {song_name}: {e}"))?;
     let audio = decode_song(&bytes, &song_name).map_err(|e| e.to_string())?.audio;
-    let duration = audio.duration();
     let beats = beat_map(&args.song, &audio)?;
-    println!("{song_name}: {duration:.2} s, {} beats, {:.1} BPM", beats.beats.len(), beats.tempo.bpm);
+    let duration = args.seconds.map_or(audio.duration(), |s| s.min(audio.duration()));
+    println!("{song_name}: {:.2} s, {} beats, {:.1} BPM", audio.duration(), beats.beats.len(), beats.tempo.bpm);
 
     let troupe_name = args.troupe.display().to_string();
     let text = std::fs::read_to_string(&args.troupe).map_err(|e| format!("cannot read {troupe_name}: {e}"))?;
