@@ -41,10 +41,10 @@ struct Args {
 fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
     let (mut troupe, mut song, mut out, mut fps, mut seconds) = (None, None, PathBuf::from("out/bake"), 30.0, None);
     let number = |flag: &str, text: String, positive: bool| {
-        text.parse()
-            .ok()
-            .filter(|x: &f64| x.is_finite() && (*x > 0.0 || !positive && *x == 0.0))
-            .ok_or(format!("{flag} needs a {} number, not '{text}'", if positive { "positive" } else { "non-negative" }))
+        text.parse().ok().filter(|x: &f64| x.is_finite() && (*x > 0.0 || !positive && *x == 0.0)).ok_or(format!(
+            "{flag} needs a {} number, not '{text}'",
+            if positive { "positive" } else { "non-negative" }
+        ))
     };
     while let Some(arg) = args.next() {
         let mut value = |name: &str| args.next().ok_or_else(|| format!("{name} needs a value"));
