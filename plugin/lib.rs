@@ -36,8 +36,8 @@ pub mod prelude {
     pub use crate::character::{CustomCharacter, NamedCharacter};
     pub use crate::choreo::FootState;
     pub use crate::dance::{
-        BeatMessage, Choreography, DanceScript, DanceSource, DanceStyles, Dancer, DancerControls, DancerPose,
-        DynamicsMessage, MoveEnded, MoveStart, MoveStarted, Troupe,
+        BeatMessage, Choreography, DanceOnHold, DanceScript, DanceSource, DanceStyles, Dancer, DancerControls,
+        DancerPose, DynamicsMessage, MoveEnded, MoveStart, MoveStarted, Troupe,
     };
     pub use crate::song::{
         AudioOutputMode, BeatMapReady, BeatSource, Song, SongClock, SongFinished, SongPlayback, SongPlayer, SongState,

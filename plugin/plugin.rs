@@ -142,6 +142,7 @@ impl Plugin for MusicDancePlugin {
                     dance::collect_script_errors,
                     dance::forget_changed_scripts,
                     dance::assign_timelines.run_if(dance::timelines_may_change),
+                    dance::hold_dancers,
                     dance::advance_dancers,
                     dance::advance_props,
                 )

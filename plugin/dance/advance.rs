@@ -3,7 +3,7 @@
 
 use bevy::prelude::*;
 
-use super::{Choreography, Dancer, DancerControls, MoveEnded, MoveRef, MoveStart, MoveStarted};
+use super::{Choreography, DanceOnHold, Dancer, DancerControls, MoveEnded, MoveRef, MoveStart, MoveStarted};
 use crate::choreo::{FootState, Timeline};
 use crate::motion::{BodyDims, Controls};
 use crate::song::{SongClock, SongPlayer};
@@ -15,11 +15,23 @@ const SEEK_STEP: f64 = 0.3;
 /// How far a waiting dancer's toes turn out, radians.
 const WAITING_TURN_OUT: f32 = 0.25;
 
+/// Dancers on hold pick the dance up where the song is when they are released, without
+/// reporting the moves they missed.
+pub(crate) fn hold_dancers(mut held: Query<&mut Choreography, With<DanceOnHold>>) {
+    for mut choreography in &mut held {
+        choreography.fresh = true;
+    }
+}
+
+/// What advancing a dancer reads and writes (its foot state arrives with its first timeline).
+type DancingDancer =
+    (Entity, &'static Dancer, &'static mut Choreography, &'static mut DancerControls, Option<&'static mut FootState>);
+
 /// Samples each dancer's timeline at its song's time. Allocates nothing per frame.
 pub(crate) fn advance_dancers(
     mut commands: Commands,
     songs: Query<&SongClock, With<SongPlayer>>,
-    mut dancers: Query<(Entity, &Dancer, &mut Choreography, &mut DancerControls, Option<&mut FootState>)>,
+    mut dancers: Query<DancingDancer, Without<DanceOnHold>>,
     mut started: MessageWriter<MoveStarted>,
     mut ended: MessageWriter<MoveEnded>,
 ) {

@@ -121,6 +121,13 @@ impl Choreography {
     }
 }
 
+/// Put this on a dancer to take it over: while it is there the plugin neither samples the
+/// dancer's timeline nor reports its moves, and the game writes [`DancerControls`] itself
+/// (a walk, a cut-scene pose); the rig is still solved from them. Removed, the dancer
+/// dances on from the song's current time, without reporting the moves it missed.
+#[derive(Component, Clone, Copy, Debug, Default)]
+pub struct DanceOnHold;
+
 /// Every rig control of the dancer at the current song time (the thesis's
 /// `LeftLegCtrl`, `upperBodyGroup`, … as sampled from the timeline), in the
 /// dancer's own space.

@@ -12,10 +12,10 @@ mod script_errors;
 mod styles;
 mod timelines;
 
-pub(crate) use advance::advance_dancers;
+pub(crate) use advance::{advance_dancers, hold_dancers};
 pub use beats::ReportedLevel;
 pub(crate) use beats::send_beat_messages;
-pub use dancer::{Choreography, DanceSource, Dancer, DancerControls, DancerPose};
+pub use dancer::{Choreography, DanceOnHold, DanceSource, Dancer, DancerControls, DancerPose};
 pub use messages::{BeatMessage, DynamicsMessage, MoveEnded, MoveRef, MoveStart, MoveStarted};
 pub use pose::DancerRig;
 pub(crate) use pose::{solve_poses, write_joint_transforms};

@@ -188,3 +188,40 @@ fn a_dancer_stands_until_its_dance_is_ready() {
     assert!(gap > dims.hip_half_width, "feet apart under the hips: {gap}");
     assert!(controls.left_leg.position.y.abs() < 1e-6 && controls.right_leg.position.y.abs() < 1e-6);
 }
+
+#[test]
+fn a_dancer_on_hold_is_the_game_s_until_released() {
+    let mut app = app();
+    let (song, dancers, _) = troupe_scene(&mut app);
+    let held = dancers[0];
+    app.world_mut().entity_mut(held).insert(DanceOnHold);
+    let mut controls = app.world().get::<DancerControls>(held).unwrap().0;
+    controls.locator.position = glam::Vec3::new(3.0, 0.0, -2.0);
+    app.world_mut().get_mut::<DancerControls>(held).unwrap().0 = controls;
+    let moves_of_held = |app: &App| {
+        app.world()
+            .resource::<Messages<MoveStarted>>()
+            .iter_current_update_messages()
+            .filter(|m| m.dancer == held)
+            .count()
+    };
+    for _ in 0..120 {
+        app.update();
+        assert_eq!(moves_of_held(&app), 0, "a held dancer reports no moves");
+        assert_eq!(app.world().get::<DancerControls>(held).unwrap().0, controls, "the game's controls stay");
+    }
+    // The others dance on meanwhile.
+    assert_controls_match_timeline(&app, song, &dancers[1..]);
+    let before = song_clock(&app, song).seconds();
+    app.world_mut().entity_mut(held).remove::<DanceOnHold>();
+    app.update();
+    let now = song_clock(&app, song).seconds();
+    assert_controls_match_timeline(&app, song, &dancers);
+    // Only moves starting in this frame are reported, not the ones missed while held.
+    for message in app.world().resource::<Messages<MoveStarted>>().iter_current_update_messages() {
+        if message.dancer == held {
+            let start = message.dance_move.timed_move().start;
+            assert!(start > before - 1e-9 && start <= now, "missed move {start} reported at {now}");
+        }
+    }
+}
