@@ -142,11 +142,12 @@ fn setup(mut commands: Commands, assets: Res<AssetServer>, presentation: Res<Pre
     commands.spawn((SongPlayer::new(assets.load("music/reel.wav")), playback));
     let troupe: Handle<Troupe> = assets.load("troupes/reel.troupe");
     // Everyone is a dancer, so everyone has the built-in character; the walk drives it
-    // until the dance does.
+    // (the dance on hold) until the dance does.
     let character = |commands: &mut Commands, late: f64, at: Vec2, rgb: [f32; 3]| {
         commands
             .spawn((
                 Dancer::character(troupe.clone(), 1).with_offset_beats(late),
+                DanceOnHold,
                 support::look(rgb),
                 Transform::from_xyz(at.x, 0.0, at.y),
                 Mode::Walking,
@@ -266,11 +267,12 @@ fn start_party(
 }
 
 /// A party-goer that has reached its place starts dancing.
-fn join_dance(time: Res<Time>, mut npcs: Query<(&Npc, &Route, &Gait, &mut Mode)>) {
-    for (npc, route, gait, mut mode) in &mut npcs {
+fn join_dance(mut commands: Commands, time: Res<Time>, mut npcs: Query<(Entity, &Npc, &Route, &Gait, &mut Mode)>) {
+    for (entity, npc, route, gait, mut mode) in &mut npcs {
         if npc.spot.is_some() && *mode == Mode::Walking && route.done() && gait.speed < 0.05 {
             info!("{:.2} s: {} joins the dance", time.elapsed_secs(), npc.name);
             *mode = Mode::Dancing { blend: 0.0, anchor: None };
+            commands.entity(entity).remove::<DanceOnHold>();
         }
     }
 }
