@@ -40,13 +40,14 @@ fn bench(c: &mut Criterion) {
 #[cfg(feature = "animation-baseline")]
 mod baseline {
     //! Bevy's `AnimationPlayer` on the built-in skeleton, playing the demo troupe's first
-    //! character baked at 30 fps into one clip (a translation and a rotation curve per joint,
+    //! character baked at 30 fps (`export::bake`) into one clip (a translation and a rotation curve per joint,
     //! as a glTF import gives), every character at its own place in the clip.
 
     use bevy::animation::{AnimatedBy, AnimationTargetId, animated_field};
     use bevy::math::curve::UnevenSampleAutoCurve;
     use bevy_music_dance::choreo::Timeline;
-    use bevy_music_dance::motion::{Controls, JointTransform, Rig, Skeleton};
+    use bevy_music_dance::export::bake;
+    use bevy_music_dance::motion::{JointTransform, Rig, Skeleton};
     use bevy_music_dance::prelude::*;
 
     use bevy::prelude::*;
@@ -62,7 +63,7 @@ mod baseline {
         app.add_plugins((TransformPlugin, AnimationPlugin));
         app.finish();
         app.cleanup();
-        let clip = app.world_mut().resource_mut::<Assets<AnimationClip>>().add(bake_clip(&timeline, &rig));
+        let clip = app.world_mut().resource_mut::<Assets<AnimationClip>>().add(bake_clip(&timeline));
         let (graph, node) = AnimationGraph::from_clip(clip);
         let graph = app.world_mut().resource_mut::<Assets<AnimationGraph>>().add(graph);
         let length = timeline.end() as f32;
@@ -93,23 +94,19 @@ mod baseline {
         query.single(app.world()).unwrap().timeline().unwrap().as_ref().clone()
     }
 
-    /// Every joint's local transform sampled at `CLIP_FPS` over the whole dance.
-    fn bake_clip(timeline: &Timeline, rig: &Rig) -> AnimationClip {
-        let frames = (timeline.end() * CLIP_FPS).ceil() as usize + 1;
-        let joints = rig.skeleton().joints.len();
-        let mut controls = Controls::default();
-        let mut local = vec![JointTransform::IDENTITY; joints];
-        let mut keys: Vec<Vec<(f32, JointTransform)>> = vec![Vec::with_capacity(frames); joints];
-        for frame in 0..frames {
-            let t = frame as f64 / CLIP_FPS;
-            timeline.sample_into(t, &mut controls);
-            rig.solve_local_into(&controls, &mut local);
-            for (joint_keys, pose) in keys.iter_mut().zip(&local) {
-                joint_keys.push((t as f32, *pose));
+    /// Every joint's local transform sampled at `CLIP_FPS` over the whole dance (the bake
+    /// exporter's frames), as one translation and one rotation curve per joint.
+    fn bake_clip(timeline: &Timeline) -> AnimationClip {
+        let baked = bake(timeline, timeline.end(), CLIP_FPS).expect("the demo dance bakes");
+        let joints = baked.skeleton.joints.len();
+        let mut keys: Vec<Vec<(f32, JointTransform)>> = vec![Vec::with_capacity(baked.frames()); joints];
+        for frame in 0..baked.frames() {
+            for (joint_keys, pose) in keys.iter_mut().zip(baked.frame(frame)) {
+                joint_keys.push((baked.time(frame) as f32, *pose));
             }
         }
         let mut clip = AnimationClip::default();
-        for (joint, joint_keys) in rig.skeleton().joints.iter().zip(keys) {
+        for (joint, joint_keys) in baked.skeleton.joints.iter().zip(keys) {
             let target = AnimationTargetId::from_name(&Name::new(joint.name.clone()));
             let translations = joint_keys.iter().map(|(t, p)| (*t, Vec3::from_array(p.translation.to_array())));
             let rotations = joint_keys.iter().map(|(t, p)| (*t, Quat::from_array(p.rotation.to_array())));

@@ -10,7 +10,7 @@ use std::sync::Arc;
 use bevy::prelude::*;
 
 use super::spawn::{CustomCharacter, RigCache};
-use crate::dance::{DanceSource, Dancer, DancerControls, DancerPose, DancerRig, Troupe};
+use crate::dance::{DanceSource, Dancer, DancerControls, DancerPose, DancerRig, Troupe, set_transform};
 use crate::motion::{ControlId, JointTransform, Rig, control_transform};
 
 /// Put this on a dancer whose character is a scene of its own (e.g. a glTF `SceneRoot`
@@ -109,8 +109,7 @@ pub(crate) fn write_control_nodes(
             let at = control_transform(node.control, &controls.0, bound.rig.skeleton(), &pose.0);
             let local = node.from_dancer.mul(&at);
             if let Ok(mut transform) = transforms.get_mut(node.entity) {
-                transform.translation = Vec3::from_array(local.translation.to_array());
-                transform.rotation = Quat::from_array(local.rotation.to_array());
+                set_transform(&mut transform, &local);
             }
         }
     }

@@ -18,7 +18,7 @@ pub(crate) use beats::send_beat_messages;
 pub use dancer::{Choreography, DanceOnHold, DanceSource, Dancer, DancerControls, DancerPose};
 pub use messages::{BeatMessage, DynamicsMessage, MoveEnded, MoveRef, MoveStart, MoveStarted};
 pub use pose::DancerRig;
-pub(crate) use pose::{solve_poses, write_joint_transforms};
+pub(crate) use pose::{set_transform, solve_poses, write_joint_transforms};
 pub(crate) use props::advance_props;
 pub use props::{DanceProp, DanceProps};
 pub use script_assets::{

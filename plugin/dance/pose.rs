@@ -38,7 +38,8 @@ pub(crate) fn write_joint_transforms(dancers: Query<(&DancerRig, &DancerPose)>, 
     }
 }
 
-fn set_transform(transform: &mut Transform, joint: &JointTransform) {
+/// Writes a motion-layer transform into an entity's `Transform` (scale untouched).
+pub(crate) fn set_transform(transform: &mut Transform, joint: &JointTransform) {
     transform.translation = Vec3::from_array(joint.translation.to_array());
     transform.rotation = Quat::from_array(joint.rotation.to_array());
 }
