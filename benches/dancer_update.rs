@@ -8,7 +8,7 @@ use std::hint::black_box;
 
 use bevy_music_dance::analysis::BeatMap;
 use bevy_music_dance::choreo::style::StyleCatalog;
-use bevy_music_dance::choreo::{CompileSettings, PrimitiveRegistry, Timeline, compile};
+use bevy_music_dance::choreo::{CompileSettings, PrimitiveRegistry, SampleCursor, Timeline, compile};
 use bevy_music_dance::motion::{Controls, Pose, Rig, Skeleton};
 use bevy_music_dance::script::{ResolveOptions, resolve_dance};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
@@ -19,10 +19,11 @@ CLICKZIGZAG 2; CUT; CUTBACK; ZIGZAG 2; TURN: Left 2; STEPFORWARD 4; STEPBACK 2;\
 
 const SIZES: [usize; 4] = [1, 100, 1_000, 10_000];
 
-/// One troupe's buffers: each dancer's controls and pose, and its place in the dance
-/// (dancers spread over the dance: an unsynchronised troupe, the costliest case).
+/// One troupe's buffers: each dancer's controls, pose and sample cursor, and its place in
+/// the dance (dancers spread over the dance: an unsynchronised troupe, the costliest case).
 struct Troupe {
     controls: Vec<Controls>,
+    cursors: Vec<SampleCursor>,
     poses: Vec<Pose>,
     offsets: Vec<f64>,
     /// When the dance ends (dancers loop it).
@@ -33,6 +34,7 @@ impl Troupe {
     fn new(size: usize, rig: &Rig, end: f64) -> Self {
         Self {
             controls: vec![Controls::default(); size],
+            cursors: vec![SampleCursor::default(); size],
             poses: vec![Pose::new(rig.skeleton()); size],
             offsets: (0..size).map(|i| (i as f64 * 0.0173) % end).collect(),
             end,
@@ -56,8 +58,9 @@ impl Troupe {
     /// then `solve` turns its controls into its pose.
     fn frame(&mut self, timeline: &Timeline, now: f64, solve: impl Fn(&Controls, &mut Pose)) {
         let end = self.end;
-        for ((controls, pose), offset) in self.controls.iter_mut().zip(&mut self.poses).zip(&self.offsets) {
-            timeline.sample_into((now + offset) % end, controls);
+        let dancers = self.controls.iter_mut().zip(&mut self.cursors).zip(&mut self.poses).zip(&self.offsets);
+        for (((controls, cursor), pose), offset) in dancers {
+            timeline.sample_with((now + offset) % end, cursor, controls);
             solve(controls, pose);
         }
         black_box(&self.poses);

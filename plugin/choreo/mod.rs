@@ -15,4 +15,4 @@ pub use compile::{CompileSettings, CompiledCharacter, Warning, compile, compile_
 pub use foot_state::{FootState, PlantedFoot};
 pub use groove::{GrooveSettings, GrooveTimeline, compile_groove};
 pub use primitives::{LegRule, MoveContext, PrimitiveMotion, PrimitiveRegistry, Tracks};
-pub use timeline::{TimedMove, Timeline};
+pub use timeline::{SampleCursor, TimedMove, Timeline};

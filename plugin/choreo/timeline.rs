@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::foot_state::FootState;
 use super::primitives::Tracks;
-use crate::motion::{BodyDims, Controls, LocatorControl, Side, UpperBodyControl};
+use crate::motion::{BodyDims, Controls, LocatorControl, Side, TrackCursor, UpperBodyControl};
 use crate::script::{PartRef, SourceLocation, TurnSpec};
 
 /// One primitive placed on the song's time line.
@@ -43,6 +43,16 @@ pub struct TimedMove {
     pub origin: Vec<SourceLocation>,
 }
 
+/// Where a dancer is in each of a timeline's tracks (see [`Timeline::sample_with`]).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct SampleCursor {
+    feet: [TrackCursor; 2],
+    jumps: TrackCursor,
+    facing: TrackCursor,
+    twist: TrackCursor,
+    offsets: Vec<TrackCursor>,
+}
+
 /// The compiled dance of one dancer.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Timeline {
@@ -63,16 +73,30 @@ impl Timeline {
     }
 
     /// Writes every control's pose at song time `t` into `out`: a binary search per
-    /// track and a curve evaluation; no allocation. The upper body stays halfway between
+    /// track and a curve evaluation; no allocation. See [`Timeline::sample_with`].
+    pub fn sample_into(&self, t: f64, out: &mut Controls) {
+        self.sample_from(t, &mut SampleCursor::default(), out);
+    }
+
+    /// [`Timeline::sample_into`] searching each track from where `cursor` was left (a
+    /// dancer keeps one from frame to frame, making each lookup O(1)). Any cursor gives
+    /// the same controls; a new one allocates once for a dance with offset layers.
+    pub fn sample_with(&self, t: f64, cursor: &mut SampleCursor, out: &mut Controls) {
+        cursor.offsets.resize(self.tracks.offsets.layers.len(), TrackCursor::default());
+        self.sample_from(t, cursor, out);
+    }
+
+    /// The upper body stays halfway between
     /// the feet's bases at standing height, raised with the supporting foot's heel and by
     /// jumps, and lowered where a foot would otherwise be out of the leg's reach.
-    pub fn sample_into(&self, t: f64, out: &mut Controls) {
+    fn sample_from(&self, t: f64, cursor: &mut SampleCursor, out: &mut Controls) {
         let d = &self.dims;
-        let left = self.tracks.feet[0].value(t);
-        let right = self.tracks.feet[1].value(t);
-        let (body_jump, feet_jump) = self.tracks.jumps.value(t);
-        let facing = self.tracks.facing.value(t);
-        let twist = self.tracks.twist.value(t);
+        let tracks = &self.tracks;
+        let left = tracks.feet[0].value_with(t, &mut cursor.feet[0]);
+        let right = tracks.feet[1].value_with(t, &mut cursor.feet[1]);
+        let (body_jump, feet_jump) = tracks.jumps.value_with(t, &mut cursor.jumps);
+        let facing = tracks.facing.value_with(t, &mut cursor.facing);
+        let twist = tracks.twist.value_with(t, &mut cursor.twist);
         let mut feet = [left.control, right.control];
         let ankles = feet.map(|f| f.ankle(d));
         let rise = (ankles[0].y.min(ankles[1].y) - d.ankle_height).max(0.0);
@@ -101,7 +125,7 @@ impl Timeline {
         out.head = Default::default();
         out.left_ear = Default::default();
         out.right_ear = Default::default();
-        self.tracks.offsets.apply(t, out, d);
+        tracks.offsets.apply(t, out, d, &mut cursor.offsets);
     }
 
     /// When the last move ends, seconds (0 for an empty dance).

@@ -81,7 +81,7 @@ pub(crate) fn advance_dancers(
             ended.write(MoveEnded { dancer: entity, dance_move });
             choreography.next_to_end += 1;
         }
-        timeline.sample_into(time, &mut controls.0);
+        timeline.sample_with(time, &mut choreography.cursor, &mut controls.0);
         // The foot state arrives with the dancer's first timeline.
         if let Some(mut feet) = feet {
             *feet = *timeline.foot_state_at(time);

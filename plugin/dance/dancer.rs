@@ -7,7 +7,7 @@ use bevy::ecs::component::{Component, Mutable, StorageType};
 use bevy::prelude::*;
 
 use super::{DanceScript, GrooveScript, Troupe};
-use crate::choreo::{FootState, TimedMove, Timeline};
+use crate::choreo::{FootState, SampleCursor, TimedMove, Timeline};
 use crate::motion::{Controls, JointTransform};
 
 /// Makes an entity dance. Its `Transform` places the dancer on the stage; the
@@ -102,6 +102,8 @@ pub struct Choreography {
     pub(crate) fresh: bool,
     /// Song time of the last update.
     pub(crate) time: f64,
+    /// Where the last sample was in each track (a hint that makes the next one O(1)).
+    pub(crate) cursor: SampleCursor,
 }
 
 impl Choreography {

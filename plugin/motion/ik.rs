@@ -18,31 +18,121 @@ pub struct TwoBone {
     pub reached: bool,
 }
 
+/// Which way a chain's upper bone faces: its local +Z towards the side the middle joint
+/// bends to (a knee, bending forward) or away from it (an elbow, bending back).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Front {
+    Bend,
+    AwayFromBend,
+}
+
+/// A solved two-bone chain as bone rotations in the chain's parent frame. Each bone's
+/// rest direction is −Y with its hinge on local X (see [`super::Skeleton`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TwoBoneRotations {
+    /// The upper bone (thigh, upper arm).
+    pub upper: Quat,
+    /// The middle joint's local rotation: a turn about the upper bone's X axis.
+    pub hinge: Quat,
+    /// `upper * hinge`: the lower bone's rotation.
+    pub lower: Quat,
+}
+
+/// The plane and the triangle of a chain `root`–mid–end reaching for `target`.
+struct Chain {
+    /// Unit direction root → target (−Y for a target on the root).
+    dir: Vec3,
+    /// Unit direction perpendicular to `dir` the middle joint bends towards.
+    bend: Vec3,
+    /// The reach used, root to end (the target's distance, eased back near full reach).
+    reach: f32,
+    /// The target's distance.
+    raw: f32,
+    /// Cosine and sine of the angle between `dir` and the upper bone.
+    cos_root: f32,
+    sin_root: f32,
+}
+
+impl Chain {
+    /// Targets beyond `SOFT_START` of full reach are eased back smoothly, never reaching
+    /// the singular straight pose; targets closer than `|a − b|` are pushed out. The bend
+    /// side is `pole` made perpendicular to the chain, turned about it by `twist` radians.
+    fn new(root: Vec3, target: Vec3, a: f32, b: f32, pole: Vec3, twist: f32) -> Self {
+        let full = a + b;
+        let to_target = target - root;
+        let raw = to_target.length();
+        let dir = if raw > 1e-6 { to_target / raw } else { Vec3::NEG_Y };
+        let soft = SOFT_START * full;
+        let hard = HARD_LIMIT * full;
+        let min = (a - b).abs() + 1e-3 * full;
+        let reach = if raw > soft {
+            // C1 ease from `soft` towards `hard`: slope 1 at `soft`, asymptote `hard`.
+            let span = hard - soft;
+            soft + span * (1.0 - (-(raw - soft) / span).exp())
+        } else {
+            raw.max(min)
+        };
+        let cos_root = ((a * a + reach * reach - b * b) / (2.0 * a * reach)).clamp(-1.0, 1.0);
+        let sin_root = (1.0 - cos_root * cos_root).max(0.0).sqrt();
+        let mut bend = perpendicular_towards(dir, pole);
+        if twist != 0.0 {
+            // Turning the pole about the chain turns its perpendicular part the same way.
+            let (sin, cos) = twist.sin_cos();
+            bend = bend * cos + dir.cross(bend) * sin;
+        }
+        Self { dir, bend, reach, raw, cos_root, sin_root }
+    }
+}
+
 /// Solves the chain `root`–mid–end with bone lengths `a` and `b` so the end is as close
 /// to `target` as it can be, the middle joint bending towards `pole` (a direction).
 /// Targets beyond `SOFT_START` of full reach are eased back smoothly, never reaching
 /// the singular straight pose; targets closer than `|a − b|` are pushed out.
 pub fn solve_two_bone(root: Vec3, target: Vec3, a: f32, b: f32, pole: Vec3) -> TwoBone {
-    let full = a + b;
-    let to_target = target - root;
-    let raw = to_target.length();
-    let dir = if raw > 1e-6 { to_target / raw } else { Vec3::NEG_Y };
-    let soft = SOFT_START * full;
-    let hard = HARD_LIMIT * full;
-    let min = (a - b).abs() + 1e-3 * full;
-    let d = if raw > soft {
-        // C1 ease from `soft` towards `hard`: slope 1 at `soft`, asymptote `hard`.
-        let span = hard - soft;
-        soft + span * (1.0 - (-(raw - soft) / span).exp())
-    } else {
-        raw.max(min)
+    let c = Chain::new(root, target, a, b, pole, 0.0);
+    let mid = root + c.dir * (a * c.cos_root) + c.bend * (a * c.sin_root);
+    TwoBone { mid, end: root + c.dir * c.reach, reached: (c.reach - c.raw).abs() < 1e-4 }
+}
+
+/// [`solve_two_bone`] as bone rotations, with the pole turned about the root–target line
+/// by `twist` radians first. The bones share the bend plane, so the upper bone's frame
+/// is the plane's frame turned about the hinge axis, and the hinge is the triangle's
+/// angle: one frame to build and half-angles from cosines, no trigonometry.
+pub fn solve_two_bone_rotations(
+    root: Vec3,
+    target: Vec3,
+    (a, b): (f32, f32),
+    pole: Vec3,
+    twist: f32,
+    front: Front,
+) -> TwoBoneRotations {
+    let c = Chain::new(root, target, a, b, pole, twist);
+    let sign = match front {
+        Front::Bend => 1.0,
+        Front::AwayFromBend => -1.0,
     };
-    let cos_root = ((a * a + d * d - b * b) / (2.0 * a * d)).clamp(-1.0, 1.0);
-    let sin_root = (1.0 - cos_root * cos_root).max(0.0).sqrt();
-    let bend = perpendicular_towards(dir, pole);
-    let mid = root + dir * (a * cos_root) + bend * (a * sin_root);
-    let end = root + dir * d;
-    TwoBone { mid, end, reached: (d - raw).abs() < 1e-4 }
+    // The plane's frame: −Y along the chain, +Z to the front, X the hinge axis.
+    let z = c.bend * sign;
+    let plane = Quat::from_mat3(&Mat3::from_cols(z.cross(c.dir), -c.dir, z));
+    // The upper bone is `root_angle` off the chain towards the bend; the lower bone
+    // `lower_angle` off it away from the bend (cos = (reach − a·cos_root) / b).
+    let root_half = half_angle(c.sin_root, c.cos_root);
+    let lower_half = half_angle(a * c.sin_root / b, (c.reach - a * c.cos_root) / b);
+    let x_turn = |(s, cos): (f32, f32)| Quat::from_xyzw(sign * s, 0.0, 0.0, cos);
+    let upper = plane * x_turn((-root_half.0, root_half.1));
+    // Adding the half-angles: the hinge turns by lower + root angle.
+    let hinge = x_turn((
+        lower_half.0 * root_half.1 + lower_half.1 * root_half.0,
+        lower_half.1 * root_half.1 - lower_half.0 * root_half.0,
+    ));
+    TwoBoneRotations { upper, hinge, lower: plane * x_turn(lower_half) }
+}
+
+/// `(sin, cos)` of half the angle whose sine and cosine are given (the angle in 0..=π):
+/// `(sin θ, 1 + cos θ)` is the half angle's `(sin, cos)` scaled by `2 cos(θ/2)`.
+fn half_angle(sin: f32, cos: f32) -> (f32, f32) {
+    let half = glam::Vec2::new(sin, 1.0 + cos).normalize_or(glam::Vec2::X);
+    (half.x, half.y)
 }
 
 /// The unit vector perpendicular to `axis` (unit) closest to `towards`; falls back to a
@@ -54,31 +144,6 @@ pub fn perpendicular_towards(axis: Vec3, towards: Vec3) -> Vec3 {
     }
     let fallback = if axis.z.abs() < 0.9 { Vec3::Z } else { Vec3::X };
     (fallback - axis * axis.dot(fallback)).normalize()
-}
-
-/// The world rotation of a bone whose rest direction is −Y with its hinge on local X:
-/// local −Y points from `from` to `to` (`length` apart), local +Z points along `front`
-/// (made perpendicular to the bone).
-pub fn bone_rotation(from: Vec3, to: Vec3, length: f32, front: Vec3) -> Quat {
-    let y = if length > 1e-6 { (from - to) / length } else { Vec3::Y };
-    let z = perpendicular_towards(y, front);
-    let x = y.cross(z);
-    Quat::from_mat3(&Mat3::from_cols(x, y, z))
-}
-
-/// The local rotation of a hinge joint (knee, elbow) below a bone whose rotation is
-/// `parent` (see [`bone_rotation`]): a turn about the parent's local X axis that points
-/// the child bone's local −Y along `dir` (unit). When `dir` lies in the parent's hinge
-/// plane — true of a two-bone solution, whose bones share the pole plane — the child's
-/// rotation `parent * hinge` is the one [`bone_rotation`] would give, without a second
-/// frame to build.
-pub fn hinge_rotation(parent: Quat, dir: Vec3) -> Quat {
-    let u = parent.inverse() * dir;
-    // Rx(φ) takes −Y to (0, −cos φ, −sin φ); (sin φ, 1 + cos φ) is the half angle's
-    // (sin, cos) scaled by 2 cos(φ/2), which is positive short of a fully folded hinge.
-    let (sin, cos) = (-u.z, -u.y);
-    let half = glam::Vec2::new(sin, 1.0 + cos).normalize_or(glam::Vec2::Y);
-    Quat::from_xyzw(half.x, 0.0, 0.0, half.y)
 }
 
 #[cfg(test)]
@@ -121,28 +186,39 @@ mod tests {
     }
 
     #[test]
-    fn hinge_rotation_matches_a_second_bone_frame() {
+    fn rotations_put_the_bones_where_the_positions_are() {
         let root = Vec3::new(0.1, 1.0, 0.0);
-        for (k, target) in
-            [Vec3::new(0.1, 0.2, 0.2), Vec3::new(0.3, 0.5, 0.4), Vec3::new(0.0, 0.9, 0.5), Vec3::new(-0.2, 0.15, -0.1)]
-                .into_iter()
-                .enumerate()
-        {
+        let targets =
+            [Vec3::new(0.1, 0.2, 0.2), Vec3::new(0.3, 0.5, 0.4), Vec3::new(0.0, 0.9, 0.5), Vec3::new(-0.2, 0.15, -0.1)];
+        for (k, target) in targets.into_iter().enumerate() {
             let pole = Quat::from_rotation_y(k as f32 * 0.7) * Vec3::Z;
-            let s = solve_two_bone(root, target, 0.47, 0.43, pole);
-            let upper = bone_rotation(root, s.mid, 0.47, pole);
-            let lower = bone_rotation(s.mid, s.end, 0.43, pole);
-            let hinged = upper * hinge_rotation(upper, (s.end - s.mid) / 0.43);
-            assert!(hinged.abs_diff_eq(lower, 1e-5) || hinged.abs_diff_eq(-lower, 1e-5), "{hinged} vs {lower}");
+            for (twist, front) in [(0.0, Front::Bend), (0.4, Front::Bend), (-0.3, Front::AwayFromBend)] {
+                let axis = (target - root).normalize();
+                let s = solve_two_bone(root, target, 0.47, 0.43, Quat::from_axis_angle(axis, twist) * pole);
+                let r = solve_two_bone_rotations(root, target, (0.47, 0.43), pole, twist, front);
+                assert!((root + r.upper * Vec3::NEG_Y * 0.47 - s.mid).length() < 1e-5, "{k} {twist}");
+                assert!((s.mid + r.lower * Vec3::NEG_Y * 0.43 - s.end).length() < 1e-5, "{k} {twist}");
+                assert!(r.lower.abs_diff_eq(r.upper * r.hinge, 1e-5));
+                // The hinge turns about X only, and both bones share the hinge axis.
+                assert!(r.hinge.y.abs() < 1e-6 && r.hinge.z.abs() < 1e-6);
+                assert!((r.upper * Vec3::X - r.lower * Vec3::X).length() < 1e-5);
+                // The upper bone's front faces the bend side (or away from it).
+                let bend = s.mid - root - axis * axis.dot(s.mid - root);
+                let facing = (r.upper * Vec3::Z).dot(bend);
+                assert!(if front == Front::Bend { facing > 0.0 } else { facing < 0.0 }, "{k} {twist}");
+            }
         }
     }
 
     #[test]
-    fn bone_rotation_is_identity_for_a_rest_bone() {
-        let q = bone_rotation(Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO, 1.0, Vec3::Z);
-        assert!(q.abs_diff_eq(Quat::IDENTITY, 1e-6));
-        let q = bone_rotation(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0), 1.0, Vec3::Y);
-        assert!(q.is_normalized());
-        assert!((q * Vec3::NEG_Y - Vec3::Z).length() < 1e-6);
+    fn a_straight_down_chain_bends_about_its_hinge_only() {
+        let r =
+            solve_two_bone_rotations(Vec3::Y, Vec3::new(0.0, 1.0 - 0.9, 0.0), (0.5, 0.5), Vec3::Z, 0.0, Front::Bend);
+        for q in [r.upper, r.hinge, r.lower] {
+            assert!(q.is_normalized() && q.y.abs() < 1e-6 && q.z.abs() < 1e-6, "{q}");
+        }
+        assert!(r.upper.x < 0.0 && r.hinge.x > 0.0, "the thigh swings forward, the shin back");
+        let folded = solve_two_bone_rotations(Vec3::ZERO, Vec3::ZERO, (0.5, 0.5), Vec3::Z, 0.0, Front::Bend);
+        assert!(folded.upper.is_finite() && folded.hinge.is_finite());
     }
 }

@@ -18,3 +18,4 @@ pub use controls::{
 pub use dims::{BodyDims, DEFAULT_LEG_LENGTH};
 pub use rig::{JointTransform, Pose, Rig};
 pub use skeleton::{Joint, JointDrive, JointId, Skeleton};
+pub use track::TrackCursor;

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::controls::{ControlId, Controls, Side, yaw_pitch};
 use super::curve::{ease, jump, sine_arc};
 use super::dims::BodyDims;
-use super::track::{Motion, Retime, Track, unit_time};
+use super::track::{Motion, Retime, Track, TrackCursor, unit_time};
 
 /// A control's displacement. Translations are in the control's own frame: the dancer's
 /// (x left, y up, z forward) for the locator and the upper body, the foot's (z along the
@@ -214,23 +214,30 @@ impl OffsetTracks {
         &mut self.layers[i]
     }
 
-    /// The summed offset of every control at `t`, indexed like [`ControlId::ALL`].
-    pub fn offsets_at(&self, t: f64) -> [PoseOffset; 9] {
+    /// The summed offset of every control at `t`, indexed like [`ControlId::ALL`]. Layer
+    /// `k` is sampled with `cursors[k]` (searched where there is none).
+    pub fn offsets_at(&self, t: f64, cursors: &mut [TrackCursor]) -> [PoseOffset; 9] {
         let mut sum = [PoseOffset::ZERO; 9];
+        let mut cursors = cursors.iter_mut();
         for layer in &self.layers {
             let i = control_index(layer.control);
-            sum[i] = sum[i] + layer.track.value(t);
+            let value = match cursors.next() {
+                Some(cursor) => layer.track.value_with(t, cursor),
+                None => layer.track.value(t),
+            };
+            sum[i] = sum[i] + value;
         }
         sum
     }
 
-    /// Adds every layer's offset at `t` to `controls` (which hold the pose without them).
-    /// A body raised higher than the legs reach rises onto the balls of the feet.
-    pub fn apply(&self, t: f64, controls: &mut Controls, dims: &BodyDims) {
+    /// Adds every layer's offset at `t` to `controls` (which hold the pose without them),
+    /// sampling with `cursors` as [`OffsetTracks::offsets_at`] does. A body raised higher
+    /// than the legs reach rises onto the balls of the feet.
+    pub fn apply(&self, t: f64, controls: &mut Controls, dims: &BodyDims, cursors: &mut [TrackCursor]) {
         if self.layers.is_empty() {
             return;
         }
-        let o = self.offsets_at(t);
+        let o = self.offsets_at(t, cursors);
         let (locator, body) = (o[control_index(ControlId::Locator)], o[control_index(ControlId::UpperBody)]);
         let facing = Quat::from_rotation_y(controls.locator.yaw);
         controls.locator.position += facing * locator.translation;
@@ -346,7 +353,7 @@ mod tests {
         let dims = BodyDims::default();
         let before = Controls::standing(&dims, 0.2);
         let mut after = before;
-        OffsetTracks::default().apply(1.0, &mut after, &dims);
+        OffsetTracks::default().apply(1.0, &mut after, &dims, &mut []);
         assert_eq!(before, after);
     }
 
@@ -364,9 +371,9 @@ mod tests {
         let layer = tracks.layer_mut("LeftGround", ControlId::LeftLeg);
         layer.track.push(OffsetMotion::ease(0.0, 1.0, PoseOffset::ZERO, PoseOffset::ZERO).with_bump(twist, Bump::Arc));
         assert_eq!(tracks.layers.len(), 2);
-        let o = tracks.offsets_at(0.5)[control_index(ControlId::LeftLeg)];
+        let o = tracks.offsets_at(0.5, &mut [])[control_index(ControlId::LeftLeg)];
         assert!((o.translation.y - 0.05).abs() < 1e-6 && (o.yaw - 0.5).abs() < 1e-6);
-        let o = tracks.offsets_at(3.0)[control_index(ControlId::LeftLeg)];
+        let o = tracks.offsets_at(3.0, &mut [])[control_index(ControlId::LeftLeg)];
         assert!((o.translation.y - 0.1).abs() < 1e-6 && o.yaw.abs() < 1e-6);
     }
 
@@ -390,7 +397,7 @@ mod tests {
         let mut tracks = OffsetTracks::default();
         let up = PoseOffset::moved(Vec3::Y * 0.06);
         tracks.layer_mut("UpperBody", ControlId::UpperBody).track.push(OffsetMotion::ease(0.0, 1.0, up, up));
-        tracks.apply(0.5, &mut c, &dims);
+        tracks.apply(0.5, &mut c, &dims, &mut []);
         for side in Side::BOTH {
             let foot = c.foot(side);
             assert!(foot.pitch > 0.0 && foot.position.y == 0.0);

@@ -3,8 +3,8 @@
 use glam::{Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
-use super::controls::{Controls, Side, pitch_only, yaw_only, yaw_pitch};
-use super::ik::{bone_rotation, hinge_rotation, solve_two_bone};
+use super::controls::{Controls, Side, pitch_only, yaw_only};
+use super::ik::{Front, solve_two_bone_rotations};
 use super::skeleton::{JointId, Skeleton};
 
 /// A joint's rigid transform (no scale).
@@ -77,14 +77,20 @@ struct ArmLocals {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rig {
     skeleton: Skeleton,
+    /// Every joint at its rest offset with no rotation: what joints no control turns keep.
+    rest: [JointTransform; JointId::ALL.len()],
     relaxed_arms: [ArmLocals; 2],
 }
 
 impl Rig {
     pub fn new(skeleton: Skeleton) -> Self {
+        let rest = JointId::ALL.map(|j| JointTransform {
+            translation: skeleton.joints.get(j.index()).map_or(Vec3::ZERO, |joint| joint.rest_offset),
+            rotation: Quat::IDENTITY,
+        });
         let relaxed_arms =
-            Side::BOTH.map(|side| solve_arm(&skeleton, side, Controls::relaxed_hand(side, &skeleton.dims)));
-        Self { skeleton, relaxed_arms }
+            Side::BOTH.map(|side| solve_arm(&skeleton, &rest, side, Controls::relaxed_hand(side, &skeleton.dims)));
+        Self { skeleton, rest, relaxed_arms }
     }
 
     /// The skeleton this rig solves.
@@ -123,34 +129,27 @@ impl Rig {
     /// when the heel is raised. The cheapest way to drive entities: no stage-space
     /// transforms are computed.
     pub fn solve_local_into(&self, controls: &Controls, local: &mut [JointTransform]) {
-        if local.len() != self.skeleton.joints.len() {
-            return;
-        }
-        let joints = &self.skeleton.joints;
+        let Ok(local) = <&mut [JointTransform; JointId::ALL.len()]>::try_from(local) else { return };
         let dims = &self.skeleton.dims;
-        let offset = |j: JointId| joints[j.index()].rest_offset;
-        let at = |j: JointId, rotation: Quat| JointTransform { translation: offset(j), rotation };
-        let mut set = |j: JointId, t: JointTransform| local[j.index()] = t;
+        *local = self.rest;
+        let turned =
+            |j: JointId, rotation: Quat| JointTransform { translation: self.rest[j.index()].translation, rotation };
 
-        let root =
-            JointTransform { translation: controls.locator.position, rotation: yaw_pitch(controls.locator.yaw, 0.0) };
+        let root = JointTransform { translation: controls.locator.position, rotation: yaw_only(controls.locator.yaw) };
         let pelvis =
             JointTransform { translation: controls.upper_body.position, rotation: controls.upper_body.rotation() };
-        set(JointId::Root, root);
-        set(JointId::Pelvis, root.inverse().mul(&pelvis));
-        for j in [JointId::Spine, JointId::Chest, JointId::Neck] {
-            set(j, at(j, Quat::IDENTITY));
-        }
-        set(JointId::Head, at(JointId::Head, controls.head.rotation()));
-        set(JointId::LeftEar, at(JointId::LeftEar, controls.left_ear.rotation()));
-        set(JointId::RightEar, at(JointId::RightEar, controls.right_ear.rotation()));
+        local[JointId::Root.index()] = root;
+        local[JointId::Pelvis.index()] = root.inverse().mul(&pelvis);
+        local[JointId::Head.index()].rotation = controls.head.rotation();
+        local[JointId::LeftEar.index()].rotation = controls.left_ear.rotation();
+        local[JointId::RightEar.index()].rotation = controls.right_ear.rotation();
 
         for side in Side::BOTH {
             let hand = controls.arm(side).hand;
             let cached = &self.relaxed_arms[side.index()];
-            let arm = if cached.hand == hand { *cached } else { solve_arm(&self.skeleton, side, hand) };
+            let arm = if cached.hand == hand { *cached } else { solve_arm(&self.skeleton, &self.rest, side, hand) };
             for (j, t) in JointId::arm(side).into_iter().zip(arm.joints) {
-                set(j, t);
+                local[j.index()] = t;
             }
         }
 
@@ -159,44 +158,39 @@ impl Rig {
         for side in Side::BOTH {
             let [hip, knee, ankle, toes] = JointId::leg(side);
             let foot = controls.foot(side);
-            let root = offset(hip);
             let (turn, raise) = (yaw_only(foot.yaw), pitch_only(foot.pitch));
             let foot_rot = turn * raise;
             let target = to_pelvis.point(foot.ankle_with(foot_rot, dims));
-            let forward = to_pelvis.rotation * (turn * Vec3::Z);
-            let pole = if foot.knee_out == 0.0 {
-                forward
-            } else {
-                let axis = (target - root).normalize_or(Vec3::NEG_Y);
-                Quat::from_axis_angle(axis, -side.sign() * foot.knee_out) * forward
-            };
-            let s = solve_two_bone(root, target, dims.thigh, dims.shin, pole);
-            let thigh_rot = bone_rotation(root, s.mid, dims.thigh, pole);
-            let knee_rot = hinge_rotation(thigh_rot, (s.end - s.mid) / dims.shin);
-            let foot_in_pelvis = to_pelvis.rotation * foot_rot;
-            set(hip, at(hip, thigh_rot));
-            set(knee, at(knee, knee_rot));
-            set(ankle, at(ankle, (thigh_rot * knee_rot).inverse() * foot_in_pelvis));
+            // Where the toes point: `turn * Z` from the half-angle quaternion.
+            let toes_forward = Vec3::new(2.0 * turn.y * turn.w, 0.0, 1.0 - 2.0 * turn.y * turn.y);
+            let chain = solve_two_bone_rotations(
+                self.rest[hip.index()].translation,
+                target,
+                (dims.thigh, dims.shin),
+                to_pelvis.rotation * toes_forward,
+                -side.sign() * foot.knee_out,
+                Front::Bend,
+            );
+            local[hip.index()].rotation = chain.upper;
+            local[knee.index()].rotation = chain.hinge;
+            local[ankle.index()].rotation = chain.lower.conjugate() * (to_pelvis.rotation * foot_rot);
             // Toes flat: undo the heel raise.
-            set(toes, at(toes, raise.conjugate()));
+            local[toes.index()] = turned(toes, raise.conjugate());
         }
     }
 }
 
 /// Two-bone IK for an arm in the chest's frame: shoulder, elbow and wrist locals reaching
 /// for `hand` (relative to the shoulder), the elbow pointing back.
-fn solve_arm(skeleton: &Skeleton, side: Side, hand: Vec3) -> ArmLocals {
-    let [shoulder, elbow, wrist] = JointId::arm(side);
-    let offset = |j: JointId| skeleton.joints[j.index()].rest_offset;
-    let (upper, fore) = (skeleton.upper_arm, skeleton.forearm);
-    let root = offset(shoulder);
-    let s = solve_two_bone(root, root + hand, upper, fore, Vec3::NEG_Z);
-    let upper_rot = bone_rotation(root, s.mid, upper, Vec3::Z);
-    let elbow_rot = hinge_rotation(upper_rot, (s.end - s.mid) / fore);
+fn solve_arm(skeleton: &Skeleton, rest: &[JointTransform], side: Side, hand: Vec3) -> ArmLocals {
+    let [shoulder, elbow, wrist] = JointId::arm(side).map(|j| rest[j.index()]);
+    let lengths = (skeleton.upper_arm, skeleton.forearm);
+    let root = shoulder.translation;
+    let chain = solve_two_bone_rotations(root, root + hand, lengths, Vec3::NEG_Z, 0.0, Front::AwayFromBend);
     let joints = [
-        JointTransform { translation: root, rotation: upper_rot },
-        JointTransform { translation: offset(elbow), rotation: elbow_rot },
-        JointTransform { translation: offset(wrist), rotation: Quat::IDENTITY },
+        JointTransform { rotation: chain.upper, ..shoulder },
+        JointTransform { rotation: chain.hinge, ..elbow },
+        wrist,
     ];
     ArmLocals { hand, joints }
 }

@@ -26,6 +26,15 @@ pub fn unit_time(t: f64, start: f64, end: f64) -> f32 {
     if end > start { ((t - start) / (end - start)).clamp(0.0, 1.0) as f32 } else { 1.0 }
 }
 
+/// How many motions a cursor steps over before it searches instead.
+const CURSOR_STEPS: usize = 4;
+
+/// A place in a [`Track`], kept from one sample to the next so that sampling a moment
+/// near the last one starts there instead of searching the whole track. Any cursor gives
+/// the right value; one left near `t` gives it sooner.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TrackCursor(usize);
+
 /// A control's motions sorted by start time. Before the first one the control holds
 /// `initial`; after a motion ends it holds that motion's last value until the next
 /// starts. A motion that starts while the previous one still runs takes over from there
@@ -43,12 +52,40 @@ impl<M: Motion> Track<M> {
 
     /// The control's value at `t`.
     pub fn value(&self, t: f64) -> M::Value {
-        let next = self.motions.partition_point(|m| m.start() <= t);
+        self.value_before(t, self.motions.partition_point(|m| m.start() <= t))
+    }
+
+    /// The control's value at `t`, searching from where `cursor` was left and leaving it
+    /// at `t`: O(1) when `t` moved on by a frame since the cursor's last use.
+    pub fn value_with(&self, t: f64, cursor: &mut TrackCursor) -> M::Value {
+        cursor.0 = self.next_from(t, cursor.0);
+        self.value_before(t, cursor.0)
+    }
+
+    /// The value at `t` given `next`, the index of the first motion starting after `t`.
+    fn value_before(&self, t: f64, next: usize) -> M::Value {
         match next.checked_sub(1).map(|i| &self.motions[i]) {
             None => self.initial,
             Some(m) if t < m.end() => m.at(t),
             Some(m) => m.last(),
         }
+    }
+
+    /// The index of the first motion starting after `t`: a few steps on from `hint`, or
+    /// a binary search on the side of it where `t` lies.
+    fn next_from(&self, t: f64, hint: usize) -> usize {
+        let motions = &self.motions;
+        let mut i = hint.min(motions.len());
+        if i > 0 && motions[i - 1].start() > t {
+            return motions[..i].partition_point(|m| m.start() <= t);
+        }
+        for _ in 0..CURSOR_STEPS {
+            if i == motions.len() || motions[i].start() > t {
+                return i;
+            }
+            i += 1;
+        }
+        i + motions[i..].partition_point(|m| m.start() <= t)
     }
 
     /// The value after every motion so far.
@@ -274,6 +311,31 @@ mod tests {
         assert!((track.value(1.5).control.position - mid.control.position).length() < 1e-6);
         assert_eq!(track.busy_until(), 2.5);
         assert_eq!(track.final_value().control.position, Vec3::NEG_X);
+    }
+
+    #[test]
+    fn cursors_give_the_values_a_search_gives_from_anywhere() {
+        let mut track = Track::new(0.0);
+        for k in 0..40 {
+            let start = k as f64 * 0.5;
+            // Some motions share a start; some overlap the next.
+            let start = if k % 7 == 3 { start - 0.5 } else { start };
+            track.push(ScalarMotion {
+                start,
+                end: start + 0.7,
+                from: k as f32,
+                to: k as f32 + 1.0,
+                path: Progress::EASE,
+            });
+        }
+        let mut cursor = TrackCursor::default();
+        // Forward a frame at a time, then jumps back and forward, then past the end.
+        let times = (0..1300).map(|f| f as f64 / 60.0 - 0.2).chain([3.0, 0.1, 19.0, 2.5, 2.5, 40.0, -1.0]);
+        for t in times {
+            assert_eq!(track.value_with(t, &mut cursor), track.value(t), "at {t}");
+        }
+        let mut far = TrackCursor(1000);
+        assert_eq!(track.value_with(4.2, &mut far), track.value(4.2));
     }
 
     #[test]
