@@ -149,10 +149,10 @@ fn parent_from_dancer(node: Entity, dancer: Entity, nodes: &Query<SceneNode>) ->
         && entity != dancer
     {
         let Ok((_, transform, parent)) = nodes.get(entity) else { break };
-        let local = JointTransform {
-            translation: glam::Vec3::from_array(transform.translation.to_array()),
-            rotation: glam::Quat::from_array(transform.rotation.to_array()),
-        };
+        let local = JointTransform::new(
+            glam::Vec3::from_array(transform.translation.to_array()),
+            glam::Quat::from_array(transform.rotation.to_array()),
+        );
         frame = local.mul(&frame);
         current = parent.map(ChildOf::parent);
     }

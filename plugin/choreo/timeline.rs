@@ -103,7 +103,8 @@ impl Timeline {
         let centre = (left.base + right.base) * 0.5;
         let centre = Vec3::new(centre.x, 0.0, centre.z);
         let yaw = facing + twist;
-        let torso_left = Vec3::new(yaw.cos(), 0.0, -yaw.sin());
+        let (sin, cos) = yaw.sin_cos();
+        let torso_left = Vec3::new(cos, 0.0, -sin);
         let mut pelvis_y = d.pelvis_height + rise + body_jump;
         let reach = d.reach();
         for (side, ankle) in Side::BOTH.into_iter().zip(ankles) {

@@ -39,17 +39,14 @@ pub fn control_transform(
 ) -> JointTransform {
     let joint = |id: JointId| skeleton.world_transform(id.index(), local);
     match control {
-        ControlId::Locator => JointTransform {
-            translation: controls.locator.position,
-            rotation: super::controls::yaw_only(controls.locator.yaw),
-        },
-        ControlId::UpperBody => {
-            JointTransform { translation: controls.upper_body.position, rotation: controls.upper_body.rotation() }
+        ControlId::Locator => {
+            JointTransform::new(controls.locator.position, super::controls::yaw_only(controls.locator.yaw))
         }
+        ControlId::UpperBody => JointTransform::new(controls.upper_body.position, controls.upper_body.rotation()),
         ControlId::LeftLeg | ControlId::RightLeg => {
             let side = if control == ControlId::LeftLeg { Side::Left } else { Side::Right };
             let foot = controls.foot(side);
-            JointTransform { translation: foot.position, rotation: foot.rotation() }
+            JointTransform::new(foot.position, foot.rotation())
         }
         ControlId::LeftArm => joint(JointId::LeftWrist),
         ControlId::RightArm => joint(JointId::RightWrist),

@@ -186,7 +186,8 @@ impl FootControl {
 
     /// The horizontal direction the toes point.
     pub fn forward(&self) -> Vec3 {
-        Vec3::new(self.yaw.sin(), 0.0, self.yaw.cos())
+        let (sin, cos) = self.yaw.sin_cos();
+        Vec3::new(sin, 0.0, cos)
     }
 }
 

@@ -8,21 +8,38 @@ use super::ik::{Front, solve_two_bone_rotations};
 use super::skeleton::{JointId, Skeleton};
 
 /// A joint's rigid transform (no scale).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+///
+/// The four bytes after the translation are a field held at zero rather than padding:
+/// SIMD code loads the translation as four lanes, and leftover bits in the fourth can be
+/// a subnormal float, which makes every operation on the lane a hundred times slower.
+#[derive(Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[repr(C)]
 pub struct JointTransform {
     pub translation: Vec3,
+    #[serde(skip)]
+    zero_lane: f32,
     pub rotation: Quat,
 }
 
+impl std::fmt::Debug for JointTransform {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("JointTransform")
+            .field("translation", &self.translation)
+            .field("rotation", &self.rotation)
+            .finish()
+    }
+}
+
 impl JointTransform {
-    pub const IDENTITY: Self = Self { translation: Vec3::ZERO, rotation: Quat::IDENTITY };
+    pub const IDENTITY: Self = Self::new(Vec3::ZERO, Quat::IDENTITY);
+
+    pub const fn new(translation: Vec3, rotation: Quat) -> Self {
+        Self { translation, zero_lane: 0.0, rotation }
+    }
 
     /// `self ∘ other`: `other` expressed in `self`'s frame, taken to the outer frame.
     pub fn mul(&self, other: &JointTransform) -> JointTransform {
-        JointTransform {
-            translation: self.translation + self.rotation * other.translation,
-            rotation: self.rotation * other.rotation,
-        }
+        JointTransform::new(self.translation + self.rotation * other.translation, self.rotation * other.rotation)
     }
 
     /// A point of this frame in the outer frame.
@@ -33,7 +50,7 @@ impl JointTransform {
     /// The inverse transform.
     pub fn inverse(&self) -> JointTransform {
         let r = self.rotation.inverse();
-        JointTransform { translation: r * -self.translation, rotation: r }
+        JointTransform::new(r * -self.translation, r)
     }
 }
 
@@ -84,9 +101,11 @@ pub struct Rig {
 
 impl Rig {
     pub fn new(skeleton: Skeleton) -> Self {
-        let rest = JointId::ALL.map(|j| JointTransform {
-            translation: skeleton.joints.get(j.index()).map_or(Vec3::ZERO, |joint| joint.rest_offset),
-            rotation: Quat::IDENTITY,
+        let rest = JointId::ALL.map(|j| {
+            JointTransform::new(
+                skeleton.joints.get(j.index()).map_or(Vec3::ZERO, |joint| joint.rest_offset),
+                Quat::IDENTITY,
+            )
         });
         let relaxed_arms =
             Side::BOTH.map(|side| solve_arm(&skeleton, &rest, side, Controls::relaxed_hand(side, &skeleton.dims)));
@@ -131,25 +150,34 @@ impl Rig {
     pub fn solve_local_into(&self, controls: &Controls, local: &mut [JointTransform]) {
         let Ok(local) = <&mut [JointTransform; JointId::ALL.len()]>::try_from(local) else { return };
         let dims = &self.skeleton.dims;
-        *local = self.rest;
-        let turned =
-            |j: JointId, rotation: Quat| JointTransform { translation: self.rest[j.index()].translation, rotation };
+        // Every joint is written once, in place (a copy of the whole rest pose first costs
+        // a tenth of the solve).
+        let rest = &self.rest;
+        let turned = |j: JointId, rotation: Quat| JointTransform::new(rest[j.index()].translation, rotation);
 
-        let root = JointTransform { translation: controls.locator.position, rotation: yaw_only(controls.locator.yaw) };
-        let pelvis =
-            JointTransform { translation: controls.upper_body.position, rotation: controls.upper_body.rotation() };
+        let root = JointTransform::new(controls.locator.position, yaw_only(controls.locator.yaw));
+        let pelvis = JointTransform::new(controls.upper_body.position, controls.upper_body.rotation());
         local[JointId::Root.index()] = root;
         local[JointId::Pelvis.index()] = root.inverse().mul(&pelvis);
-        local[JointId::Head.index()].rotation = controls.head.rotation();
-        local[JointId::LeftEar.index()].rotation = controls.left_ear.rotation();
-        local[JointId::RightEar.index()].rotation = controls.right_ear.rotation();
+        for j in [JointId::Spine, JointId::Chest, JointId::Neck] {
+            local[j.index()] = rest[j.index()];
+        }
+        local[JointId::Head.index()] = turned(JointId::Head, controls.head.rotation());
+        local[JointId::LeftEar.index()] = turned(JointId::LeftEar, controls.left_ear.rotation());
+        local[JointId::RightEar.index()] = turned(JointId::RightEar, controls.right_ear.rotation());
 
         for side in Side::BOTH {
             let hand = controls.arm(side).hand;
             let cached = &self.relaxed_arms[side.index()];
-            let arm = if cached.hand == hand { *cached } else { solve_arm(&self.skeleton, &self.rest, side, hand) };
-            for (j, t) in JointId::arm(side).into_iter().zip(arm.joints) {
-                local[j.index()] = t;
+            let solved;
+            let arm = if cached.hand == hand {
+                cached
+            } else {
+                solved = solve_arm(&self.skeleton, rest, side, hand);
+                &solved
+            };
+            for (j, t) in JointId::arm(side).into_iter().zip(&arm.joints) {
+                local[j.index()] = *t;
             }
         }
 
@@ -164,16 +192,16 @@ impl Rig {
             // Where the toes point: `turn * Z` from the half-angle quaternion.
             let toes_forward = Vec3::new(2.0 * turn.y * turn.w, 0.0, 1.0 - 2.0 * turn.y * turn.y);
             let chain = solve_two_bone_rotations(
-                self.rest[hip.index()].translation,
+                rest[hip.index()].translation,
                 target,
                 (dims.thigh, dims.shin),
                 to_pelvis.rotation * toes_forward,
                 -side.sign() * foot.knee_out,
                 Front::Bend,
             );
-            local[hip.index()].rotation = chain.upper;
-            local[knee.index()].rotation = chain.hinge;
-            local[ankle.index()].rotation = chain.lower.conjugate() * (to_pelvis.rotation * foot_rot);
+            local[hip.index()] = turned(hip, chain.upper);
+            local[knee.index()] = turned(knee, chain.hinge);
+            local[ankle.index()] = turned(ankle, chain.lower.conjugate() * (to_pelvis.rotation * foot_rot));
             // Toes flat: undo the heel raise.
             local[toes.index()] = turned(toes, raise.conjugate());
         }

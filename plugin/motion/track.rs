@@ -2,10 +2,10 @@
 //! parametric segments (from/to keys plus the thesis curves). Sampling a track is a
 //! binary search and one curve evaluation; it never allocates.
 
-use glam::{Quat, Vec3};
+use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use super::controls::FootControl;
+use super::controls::{FootControl, yaw_only};
 use super::curve::{Progress, jump, mix, sine_arc};
 
 /// One parametric segment of a control's motion.
@@ -186,7 +186,7 @@ impl FootMotion {
         if let Some(orbit) = self.orbit
             && orbit.angle != 0.0
         {
-            let q = Quat::from_rotation_y(orbit.angle * p);
+            let q = yaw_only(orbit.angle * p);
             position = orbit.pivot + q * (position - orbit.pivot);
             base = orbit.pivot + q * (base - orbit.pivot);
             yaw += orbit.angle * p;

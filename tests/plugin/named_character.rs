@@ -100,8 +100,7 @@ fn a_scene_s_named_nodes_follow_the_dance() {
     let missing = bound.iter().filter(|e| **e == Entity::PLACEHOLDER).count();
     assert_eq!(missing, 2, "only the ears are missing");
 
-    let group_transform =
-        JointTransform { translation: glam::Vec3::new(0.3, 0.0, -0.2), rotation: glam::Quat::from_rotation_y(0.6) };
+    let group_transform = JointTransform::new(glam::Vec3::new(0.3, 0.0, -0.2), glam::Quat::from_rotation_y(0.6));
     for _ in 0..8 {
         for _ in 0..37 {
             app.update();
@@ -110,10 +109,10 @@ fn a_scene_s_named_nodes_follow_the_dance() {
         assert_joints_follow(&app, &bound, &local, t);
         for (control, entity) in &nodes {
             let node = app.world().get::<Transform>(*entity).unwrap();
-            let node = JointTransform {
-                translation: glam::Vec3::from_array(node.translation.to_array()),
-                rotation: glam::Quat::from_array(node.rotation.to_array()),
-            };
+            let node = JointTransform::new(
+                glam::Vec3::from_array(node.translation.to_array()),
+                glam::Quat::from_array(node.rotation.to_array()),
+            );
             let in_dancer = group_transform.mul(&node);
             let expected = control_transform(*control, &controls, rig.skeleton(), &local);
             assert!((in_dancer.translation - expected.translation).length() < 1e-5, "{control:?} at {t}");
