@@ -49,20 +49,19 @@ fn timeline() -> Timeline {
     compile(&plan, &beats, &PrimitiveRegistry::celtic(), &CompileSettings::default()).0
 }
 
-/// What a dancer does with its sampled controls (a call through a pointer: a few
-/// nanoseconds against hundreds).
-type Solve<'a> = &'a dyn Fn(&Controls, &mut Pose);
+/// What the troupe does with its sampled controls (a call through a pointer: nanoseconds
+/// against a frame's milliseconds).
+type Solve<'a> = &'a dyn Fn(&[Controls], &mut [Pose]);
 
 impl Troupe {
     /// One 60 Hz frame: each dancer samples the timeline at its own song time `now + offset`,
-    /// then `solve` turns its controls into its pose.
-    fn frame(&mut self, timeline: &Timeline, now: f64, solve: impl Fn(&Controls, &mut Pose)) {
+    /// then `solve` turns the troupe's controls into poses.
+    fn frame(&mut self, timeline: &Timeline, now: f64, solve: Solve) {
         let end = self.end;
-        let dancers = self.controls.iter_mut().zip(&mut self.cursors).zip(&mut self.poses).zip(&self.offsets);
-        for (((controls, cursor), pose), offset) in dancers {
+        for ((controls, cursor), offset) in self.controls.iter_mut().zip(&mut self.cursors).zip(&self.offsets) {
             timeline.sample_with((now + offset) % end, cursor, controls);
-            solve(controls, pose);
         }
+        solve(&self.controls, &mut self.poses);
         black_box(&self.poses);
     }
 }
@@ -76,12 +75,24 @@ fn bench(c: &mut Criterion) {
         frame += 1;
         frame as f64 / 60.0
     };
-    // Controls only; every joint's local transform (what the ECS needs); locals plus
-    // stage-space transforms (export, debugging).
-    let solvers: [(&str, Solve); 3] = [
+    // Controls only; every joint's local transform (what the ECS needs), four dancers per
+    // SIMD lane group and one dancer at a time; locals plus stage-space transforms (export,
+    // debugging).
+    let solvers: [(&str, Solve); 4] = [
         ("sample", &|_, _| {}),
-        ("sample_and_local_ik", &|c, pose| rig.solve_local_into(c, &mut pose.local)),
-        ("sample_and_ik", &|c, pose| rig.solve_into(c, pose)),
+        ("sample_and_local_ik", &|controls, poses| {
+            rig.solve_locals(controls.iter().zip(poses.iter_mut().map(|p| p.local.as_mut_slice())))
+        }),
+        ("sample_and_local_ik_each", &|controls, poses| {
+            for (c, pose) in controls.iter().zip(poses) {
+                rig.solve_local_into(c, &mut pose.local)
+            }
+        }),
+        ("sample_and_ik", &|controls, poses| {
+            for (c, pose) in controls.iter().zip(poses) {
+                rig.solve_into(c, pose)
+            }
+        }),
     ];
     let mut group = c.benchmark_group("dancer_update");
     for size in SIZES {

@@ -174,14 +174,19 @@ impl FootControl {
         yaw_pitch(self.yaw, self.pitch)
     }
 
-    /// Where the ankle joint is for this control.
+    /// Where the ankle joint is for this control: `position − rotation · (0, −ankle
+    /// height, ball forward)`, the rotation applied angle by angle (sampling asks for
+    /// both ankles of every dancer every frame).
     pub fn ankle(&self, dims: &BodyDims) -> Vec3 {
-        self.ankle_with(self.rotation(), dims)
-    }
-
-    /// [`FootControl::ankle`] for a precomputed [`FootControl::rotation`].
-    pub fn ankle_with(&self, rotation: Quat, dims: &BodyDims) -> Vec3 {
-        self.position - rotation * Vec3::new(0.0, -dims.ankle_height, dims.ball_forward)
+        let (up, forward) = match self.pitch {
+            0.0 => (-dims.ankle_height, dims.ball_forward),
+            pitch => {
+                let (sin, cos) = pitch.sin_cos();
+                (-dims.ankle_height * cos - dims.ball_forward * sin, dims.ball_forward * cos - dims.ankle_height * sin)
+            }
+        };
+        let (sin, cos) = self.yaw.sin_cos();
+        self.position - Vec3::new(forward * sin, up, forward * cos)
     }
 
     /// The horizontal direction the toes point.
@@ -332,5 +337,10 @@ mod tests {
         let raised = FootControl { pitch: 0.5, ..foot };
         assert!(raised.ankle(&dims).y > ankle.y);
         assert!((raised.ankle(&dims) - raised.position).length() - (ankle - foot.position).length() < 1e-6);
+        for (yaw, pitch) in [(0.0, 0.0), (0.8, 0.0), (-2.5, 0.6), (4.0, -0.3)] {
+            let foot = FootControl { yaw, pitch, ..foot };
+            let rotated = foot.position - foot.rotation() * Vec3::new(0.0, -dims.ankle_height, dims.ball_forward);
+            assert!((foot.ankle(&dims) - rotated).length() < 1e-6, "{yaw} {pitch}");
+        }
     }
 }

@@ -14,7 +14,7 @@ pub fn ease(u: f32) -> f32 {
     if u >= 1.0 {
         return 1.0;
     }
-    ((u * PI - FRAC_PI_2).sin() + 1.0) / 2.0
+    (sin_within_half_pi(u * PI - FRAC_PI_2) + 1.0) / 2.0
 }
 
 /// Eq. 4.3 with `c = π / total`: half a sine period, 0 → 1 → 0 (a lift and a set-down).
@@ -22,7 +22,7 @@ pub fn sine_arc(u: f32) -> f32 {
     if u <= 0.0 || u >= 1.0 || u.is_nan() {
         return 0.0;
     }
-    (u * PI).sin()
+    cos_within_half_pi(u * PI - FRAC_PI_2)
 }
 
 /// Eq. 4.3 with `c = π / (2·total)` (the thesis's Cross): a quarter period, 0 → 1, fast
@@ -34,7 +34,7 @@ pub fn sine_rise(u: f32) -> f32 {
     if u >= 1.0 {
         return 1.0;
     }
-    (u * FRAC_PI_2).sin()
+    sin_within_half_pi(u * FRAC_PI_2)
 }
 
 /// The Jump curve (eq. 4.3 from π to 4π, thesis fig. 4.4, 4.6) split into thirds: a small
@@ -46,8 +46,27 @@ pub fn jump(u: f32, height: f32, dip: f32) -> (f32, f32) {
     let third = (u * 3.0).min(2.999_999);
     let section = third.floor();
     let s = (third - section) * PI;
-    let wave = s.sin();
+    let wave = cos_within_half_pi(s - FRAC_PI_2);
     if section == 1.0 { (height * wave, height * wave) } else { (-dip * wave, 0.0) }
+}
+
+/// `sin x` for `|x| ≤ π/2`: its Taylor series to x¹¹ (within 10⁻⁷ there). The curves
+/// only need sines of that range, and a polynomial costs a fraction of a library call
+/// with its range reduction; sampling evaluates several per dancer per frame.
+fn sin_within_half_pi(x: f32) -> f32 {
+    let z = x * x;
+    x * (1.0
+        + z * (-1.0 / 6.0
+            + z * (1.0 / 120.0 + z * (-1.0 / 5_040.0 + z * (1.0 / 362_880.0 + z * (-1.0 / 39_916_800.0))))))
+}
+
+/// `cos x` for `|x| ≤ π/2`: its Taylor series to x¹².
+fn cos_within_half_pi(x: f32) -> f32 {
+    let z = x * x;
+    1.0 + z
+        * (-0.5
+            + z * (1.0 / 24.0
+                + z * (-1.0 / 720.0 + z * (1.0 / 40_320.0 + z * (-1.0 / 3_628_800.0 + z * (1.0 / 479_001_600.0))))))
 }
 
 /// How a motion's progress runs from 0 to 1 over its (optionally windowed) time.
@@ -128,6 +147,15 @@ mod tests {
         assert_eq!((ease(f32::NAN), sine_arc(f32::NAN), sine_rise(f32::NAN)), (0.0, 0.0, 0.0));
         assert!((sine_rise(1.0) - 1.0).abs() < 1e-6);
         assert!((sine_rise(1.0 / 3.0) - 0.5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_polynomials_are_the_library_s_sine_and_cosine() {
+        for k in -1000..=1000 {
+            let x = k as f32 * FRAC_PI_2 / 1000.0;
+            assert!((sin_within_half_pi(x) - x.sin()).abs() < 2e-7, "{x}");
+            assert!((cos_within_half_pi(x) - x.cos()).abs() < 2e-7, "{x}");
+        }
     }
 
     #[test]

@@ -1,7 +1,12 @@
 //! Analytic two-bone IK (hip–knee–ankle, shoulder–elbow–wrist) with a pole vector
-//! and a smooth reach limit.
+//! and a smooth reach limit, four chains at a time (one per SIMD lane; a single chain
+//! runs in one lane).
 
-use glam::{Mat3, Quat, Vec3};
+use glam::{Quat, Vec3};
+
+use wide::{CmpGt, CmpLt, CmpNe};
+
+use super::lanes::{F4, Quatx4, Vec3x4, lane, select};
 
 /// Where the fraction of full reach begins at which the target starts to be eased back
 /// (so a leg never snaps straight).
@@ -26,6 +31,16 @@ pub enum Front {
     AwayFromBend,
 }
 
+impl Front {
+    /// +1 or −1: the sign of the upper bone's +Z along the bend side.
+    pub fn sign(self) -> f32 {
+        match self {
+            Front::Bend => 1.0,
+            Front::AwayFromBend => -1.0,
+        }
+    }
+}
+
 /// A solved two-bone chain as bone rotations in the chain's parent frame. Each bone's
 /// rest direction is −Y with its hinge on local X (see [`super::Skeleton`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,49 +53,88 @@ pub struct TwoBoneRotations {
     pub lower: Quat,
 }
 
-/// The plane and the triangle of a chain `root`–mid–end reaching for `target`.
-struct Chain {
-    /// Unit direction root → target (−Y for a target on the root).
-    dir: Vec3,
-    /// Unit direction perpendicular to `dir` the middle joint bends towards.
-    bend: Vec3,
-    /// The reach used, root to end (the target's distance, eased back near full reach).
-    reach: f32,
-    /// The target's distance.
-    raw: f32,
-    /// Cosine and sine of the angle between `dir` and the upper bone.
-    cos_root: f32,
-    sin_root: f32,
+/// [`TwoBoneRotations`] in four lanes.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TwoBoneRotationsx4 {
+    pub upper: Quatx4,
+    pub hinge: Quatx4,
+    pub lower: Quatx4,
 }
 
-impl Chain {
+/// Four chains `root`–mid–end reaching for their targets: each one's plane and triangle.
+pub(crate) struct Chainsx4 {
+    /// Bone lengths, upper and lower.
+    a: F4,
+    b: F4,
+    /// Unit direction root → target (−Y for a target on the root).
+    dir: Vec3x4,
+    /// Unit direction perpendicular to `dir` the middle joint bends towards.
+    bend: Vec3x4,
+    /// The reach used, root to end (the target's distance, eased back near full reach).
+    reach: F4,
+    /// The target's distance.
+    raw: F4,
+    /// Cosine and sine of the angle between `dir` and the upper bone.
+    cos_root: F4,
+    sin_root: F4,
+}
+
+impl Chainsx4 {
     /// Targets beyond `SOFT_START` of full reach are eased back smoothly, never reaching
     /// the singular straight pose; targets closer than `|a − b|` are pushed out. The bend
     /// side is `pole` made perpendicular to the chain, turned about it by `twist` radians.
-    fn new(root: Vec3, target: Vec3, a: f32, b: f32, pole: Vec3, twist: f32) -> Self {
+    pub(crate) fn new(root: Vec3x4, target: Vec3x4, (a, b): (F4, F4), pole: Vec3x4, twist: F4) -> Self {
         let full = a + b;
         let to_target = target - root;
         let raw = to_target.length();
-        let dir = if raw > 1e-6 { to_target / raw } else { Vec3::NEG_Y };
-        let soft = SOFT_START * full;
-        let hard = HARD_LIMIT * full;
-        let min = (a - b).abs() + 1e-3 * full;
-        let reach = if raw > soft {
-            // C1 ease from `soft` towards `hard`: slope 1 at `soft`, asymptote `hard`.
-            let span = hard - soft;
-            soft + span * (1.0 - (-(raw - soft) / span).exp())
+        let down = Vec3x4::splat(Vec3::NEG_Y);
+        let dir = Vec3x4::select(raw.cmp_gt(F4::splat(1e-6)), to_target * (F4::ONE / raw), down);
+        let soft = F4::splat(SOFT_START) * full;
+        let span = F4::splat(HARD_LIMIT - SOFT_START) * full;
+        let min = (a - b).abs() + F4::splat(1e-3) * full;
+        // C1 ease from `soft` towards `hard`: slope 1 at `soft`, asymptote `hard` (most
+        // frames no chain is that stretched, and the exponential is skipped).
+        let stretched = raw.cmp_gt(soft);
+        let reach = if stretched.any() {
+            let eased = soft + span * (F4::ONE - (-(raw - soft) / span).exp());
+            select(stretched, eased, raw.max(min))
         } else {
             raw.max(min)
         };
-        let cos_root = ((a * a + reach * reach - b * b) / (2.0 * a * reach)).clamp(-1.0, 1.0);
-        let sin_root = (1.0 - cos_root * cos_root).max(0.0).sqrt();
+        let cos_root = ((a * a + reach * reach - b * b) / (F4::splat(2.0) * a * reach)).max(-F4::ONE).min(F4::ONE);
+        let sin_root = (F4::ONE - cos_root * cos_root).max(F4::ZERO).sqrt();
+        // Turning the pole about the chain turns its perpendicular part the same way.
         let mut bend = perpendicular_towards(dir, pole);
-        if twist != 0.0 {
-            // Turning the pole about the chain turns its perpendicular part the same way.
+        if twist.cmp_ne(F4::ZERO).any() {
             let (sin, cos) = twist.sin_cos();
             bend = bend * cos + dir.cross(bend) * sin;
         }
-        Self { dir, bend, reach, raw, cos_root, sin_root }
+        Self { a, b, dir, bend, reach, raw, cos_root, sin_root }
+    }
+
+    /// The middle and end joints.
+    fn positions(&self, root: Vec3x4) -> (Vec3x4, Vec3x4) {
+        let mid = root + self.dir * (self.a * self.cos_root) + self.bend * (self.a * self.sin_root);
+        (mid, root + self.dir * self.reach)
+    }
+
+    /// The bones' rotations, each chain's upper bone facing as `front` (±1, see
+    /// [`Front::sign`]) says. The bones share the bend plane, so the upper bone's frame
+    /// is the plane's frame turned about the hinge axis, and the hinge is the triangle's
+    /// angle: one frame to build and half-angles from cosines, no trigonometry.
+    pub(crate) fn rotations(&self, front: F4) -> TwoBoneRotationsx4 {
+        // The plane's frame: −Y along the chain, +Z to the front, X the hinge axis.
+        let z = self.bend * front;
+        let plane = Quatx4::from_axes(z.cross(self.dir), -self.dir, z);
+        // The upper bone is the root angle off the chain towards the bend; the lower bone
+        // the lower angle off it away from the bend (cos = (reach − a·cos_root) / b).
+        let (root_s, root_c) = half_angle(self.sin_root, self.cos_root);
+        let lower_sin = self.a * self.sin_root / self.b;
+        let (low_s, low_c) = half_angle(lower_sin, (self.reach - self.a * self.cos_root) / self.b);
+        let upper = plane * Quatx4::x_turn(-root_s * front, root_c);
+        // Adding the half-angles: the hinge turns by lower + root angle.
+        let hinge = Quatx4::x_turn((low_s * root_c + low_c * root_s) * front, low_c * root_c - low_s * root_s);
+        TwoBoneRotationsx4 { upper, hinge, lower: plane * Quatx4::x_turn(low_s * front, low_c) }
     }
 }
 
@@ -89,15 +143,16 @@ impl Chain {
 /// Targets beyond `SOFT_START` of full reach are eased back smoothly, never reaching
 /// the singular straight pose; targets closer than `|a − b|` are pushed out.
 pub fn solve_two_bone(root: Vec3, target: Vec3, a: f32, b: f32, pole: Vec3) -> TwoBone {
-    let c = Chain::new(root, target, a, b, pole, 0.0);
-    let mid = root + c.dir * (a * c.cos_root) + c.bend * (a * c.sin_root);
-    TwoBone { mid, end: root + c.dir * c.reach, reached: (c.reach - c.raw).abs() < 1e-4 }
+    let root4 = Vec3x4::splat(root);
+    let lengths = (F4::splat(a), F4::splat(b));
+    let chain = Chainsx4::new(root4, Vec3x4::splat(target), lengths, Vec3x4::splat(pole), F4::ZERO);
+    let (mid, end) = chain.positions(root4);
+    let (reach, raw) = (lane(chain.reach, 0), lane(chain.raw, 0));
+    TwoBone { mid: mid.lane(0), end: end.lane(0), reached: (reach - raw).abs() < 1e-4 }
 }
 
 /// [`solve_two_bone`] as bone rotations, with the pole turned about the root–target line
-/// by `twist` radians first. The bones share the bend plane, so the upper bone's frame
-/// is the plane's frame turned about the hinge axis, and the hinge is the triangle's
-/// angle: one frame to build and half-angles from cosines, no trigonometry.
+/// by `twist` radians first.
 pub fn solve_two_bone_rotations(
     root: Vec3,
     target: Vec3,
@@ -106,44 +161,32 @@ pub fn solve_two_bone_rotations(
     twist: f32,
     front: Front,
 ) -> TwoBoneRotations {
-    let c = Chain::new(root, target, a, b, pole, twist);
-    let sign = match front {
-        Front::Bend => 1.0,
-        Front::AwayFromBend => -1.0,
-    };
-    // The plane's frame: −Y along the chain, +Z to the front, X the hinge axis.
-    let z = c.bend * sign;
-    let plane = Quat::from_mat3(&Mat3::from_cols(z.cross(c.dir), -c.dir, z));
-    // The upper bone is `root_angle` off the chain towards the bend; the lower bone
-    // `lower_angle` off it away from the bend (cos = (reach − a·cos_root) / b).
-    let root_half = half_angle(c.sin_root, c.cos_root);
-    let lower_half = half_angle(a * c.sin_root / b, (c.reach - a * c.cos_root) / b);
-    let x_turn = |(s, cos): (f32, f32)| Quat::from_xyzw(sign * s, 0.0, 0.0, cos);
-    let upper = plane * x_turn((-root_half.0, root_half.1));
-    // Adding the half-angles: the hinge turns by lower + root angle.
-    let hinge = x_turn((
-        lower_half.0 * root_half.1 + lower_half.1 * root_half.0,
-        lower_half.1 * root_half.1 - lower_half.0 * root_half.0,
-    ));
-    TwoBoneRotations { upper, hinge, lower: plane * x_turn(lower_half) }
+    let lengths = (F4::splat(a), F4::splat(b));
+    let chain =
+        Chainsx4::new(Vec3x4::splat(root), Vec3x4::splat(target), lengths, Vec3x4::splat(pole), F4::splat(twist));
+    let r = chain.rotations(F4::splat(front.sign()));
+    TwoBoneRotations { upper: r.upper.lane(0), hinge: r.hinge.lane(0), lower: r.lower.lane(0) }
 }
 
 /// `(sin, cos)` of half the angle whose sine and cosine are given (the angle in 0..=π):
-/// `(sin θ, 1 + cos θ)` is the half angle's `(sin, cos)` scaled by `2 cos(θ/2)`.
-fn half_angle(sin: f32, cos: f32) -> (f32, f32) {
-    let half = glam::Vec2::new(sin, 1.0 + cos).normalize_or(glam::Vec2::X);
-    (half.x, half.y)
+/// `(sin θ, 1 + cos θ)` is the half angle's `(sin, cos)` scaled by `2 cos(θ/2)`; a fully
+/// folded angle gives a half-angle of π/2.
+fn half_angle(sin: F4, cos: F4) -> (F4, F4) {
+    let cos = F4::ONE + cos;
+    let length = (sin * sin + cos * cos).sqrt();
+    let folded = length.cmp_gt(F4::splat(1e-12));
+    (select(folded, sin / length, F4::ONE), select(folded, cos / length, F4::ZERO))
 }
 
-/// The unit vector perpendicular to `axis` (unit) closest to `towards`; falls back to a
-/// stable perpendicular when `towards` is parallel to the axis.
-pub fn perpendicular_towards(axis: Vec3, towards: Vec3) -> Vec3 {
+/// The unit vector perpendicular to `axis` (unit) closest to `towards`; a stable
+/// perpendicular where `towards` is parallel to the axis.
+fn perpendicular_towards(axis: Vec3x4, towards: Vec3x4) -> Vec3x4 {
     let p = towards - axis * axis.dot(towards);
-    if p.length_squared() > 1e-10 {
-        return p.normalize();
-    }
-    let fallback = if axis.z.abs() < 0.9 { Vec3::Z } else { Vec3::X };
-    (fallback - axis * axis.dot(fallback)).normalize()
+    let length_sq = p.dot(p);
+    let fallback = Vec3x4::select(axis.z.abs().cmp_lt(F4::splat(0.9)), Vec3x4::splat(Vec3::Z), Vec3x4::splat(Vec3::X));
+    let fallback = fallback - axis * axis.dot(fallback);
+    let chosen = Vec3x4::select(length_sq.cmp_gt(F4::splat(1e-10)), p, fallback);
+    chosen * (F4::ONE / chosen.length())
 }
 
 #[cfg(test)]
@@ -161,7 +204,7 @@ mod tests {
             assert!(((s.end - s.mid).length() - 0.43).abs() < 1e-5);
             let axis = (target - root).normalize();
             let off = s.mid - root - axis * axis.dot(s.mid - root);
-            assert!(off.dot(perpendicular_towards(axis, Vec3::Z)) >= 0.0);
+            assert!(off.dot(Vec3::Z - axis * axis.z) >= 0.0);
         }
     }
 

@@ -3,8 +3,9 @@
 use glam::{Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
-use super::controls::{Controls, Side, pitch_only, yaw_only};
-use super::ik::{Front, solve_two_bone_rotations};
+use super::controls::{Controls, Side};
+use super::ik::{Chainsx4, Front, solve_two_bone_rotations};
+use super::lanes::{F4, LANES, Quatx4, Vec3x4, gather};
 use super::skeleton::{JointId, Skeleton};
 
 /// A joint's rigid transform (no scale).
@@ -146,26 +147,104 @@ impl Rig {
     /// along the toes turned by `knee_out`, arms by two-bone IK to the hand targets (elbows
     /// pointing back), head and ears from their controls; the toes stay flat on the floor
     /// when the heel is raised. The cheapest way to drive entities: no stage-space
-    /// transforms are computed.
+    /// transforms are computed. Many dancers sharing a rig solve faster with
+    /// [`Rig::solve_locals`].
     pub fn solve_local_into(&self, controls: &Controls, local: &mut [JointTransform]) {
-        let Ok(local) = <&mut [JointTransform; JointId::ALL.len()]>::try_from(local) else { return };
-        let dims = &self.skeleton.dims;
-        // Every joint is written once, in place (a copy of the whole rest pose first costs
-        // a tenth of the solve).
+        if let Ok(local) = <&mut Locals>::try_from(local) {
+            self.solve_lanes(&mut [Some((controls, local)), None, None, None]);
+        }
+    }
+
+    /// [`Rig::solve_local_into`] for every `(controls, local)` pair, four dancers at a
+    /// time: the legs and the body of four dancers are solved together, one per SIMD
+    /// lane, for about the cost of one.
+    pub fn solve_locals<'a>(&self, dancers: impl IntoIterator<Item = (&'a Controls, &'a mut [JointTransform])>) {
+        let mut lanes: [Option<(&Controls, &mut Locals)>; LANES] = Default::default();
+        let mut filled = 0;
+        for (controls, local) in dancers {
+            let Ok(local) = <&mut Locals>::try_from(local) else { continue };
+            lanes[filled] = Some((controls, local));
+            filled += 1;
+            if filled == LANES {
+                self.solve_lanes(&mut lanes);
+                filled = 0;
+            }
+        }
+        if filled > 0 {
+            lanes[filled..].fill_with(|| None);
+            self.solve_lanes(&mut lanes);
+        }
+    }
+
+    /// Solves the dancers in `lanes` (the first is always there; empty lanes compute a
+    /// copy of it and are not written).
+    fn solve_lanes(&self, lanes: &mut [Option<(&Controls, &mut Locals)>; LANES]) {
+        let Some(first) = lanes[0].as_ref().map(|(c, _)| *c) else { return };
+        let controls: [&Controls; LANES] = std::array::from_fn(|i| lanes[i].as_ref().map_or(first, |(c, _)| *c));
+        let c = |i: usize| controls[i];
+        let (dims, rest) = (&self.skeleton.dims, &self.rest);
+        let root = Quatx4::about_y(gather(|i| c(i).locator.yaw));
+        let (root_position, pelvis_position) =
+            (Vec3x4::gather(|i| c(i).locator.position), Vec3x4::gather(|i| c(i).upper_body.position));
+        let pelvis =
+            Quatx4::about_y(gather(|i| c(i).upper_body.yaw)) * Quatx4::about_x(gather(|i| c(i).upper_body.pitch));
+        let to_root = root.conjugate();
+        let (pelvis_translation, pelvis_rotation) = (to_root.rotate(pelvis_position - root_position), to_root * pelvis);
+
+        // The legs in the pelvis's frame.
+        let to_pelvis = pelvis.conjugate();
+        let ankle_offset = Vec3x4::splat(Vec3::new(0.0, -dims.ankle_height, dims.ball_forward));
+        let mut legs = [[[Quat::IDENTITY; LANES]; 4]; 2];
+        for side in Side::BOTH {
+            let foot = |i: usize| c(i).foot(side);
+            let turn = Quatx4::about_y(gather(|i| foot(i).yaw));
+            let raise = Quatx4::about_x(gather(|i| foot(i).pitch));
+            let foot_rotation = turn * raise;
+            let ankle = Vec3x4::gather(|i| foot(i).position) - foot_rotation.rotate(ankle_offset);
+            // Where the toes point: `turn * Z` from the half-angle quaternion.
+            let two = F4::splat(2.0);
+            let toes_forward = Vec3x4 { x: two * turn.y * turn.w, y: F4::ZERO, z: F4::ONE - two * turn.y * turn.y };
+            let hip = rest[JointId::leg(side)[0].index()].translation;
+            let chain = Chainsx4::new(
+                Vec3x4::splat(hip),
+                to_pelvis.rotate(ankle - pelvis_position),
+                (F4::splat(dims.thigh), F4::splat(dims.shin)),
+                to_pelvis.rotate(toes_forward),
+                gather(|i| -side.sign() * foot(i).knee_out),
+            );
+            let bones = chain.rotations(F4::splat(Front::Bend.sign()));
+            // The foot keeps its control's rotation; the toes stay flat, undoing the raise.
+            let ankle_rotation = bones.lower.conjugate() * (to_pelvis * foot_rotation);
+            legs[side.index()] = [bones.upper, bones.hinge, ankle_rotation, raise.conjugate()].map(|q| q.lanes());
+        }
+        let (root, pelvis_translation, pelvis_rotation) =
+            (root.lanes(), pelvis_translation.lanes(), pelvis_rotation.lanes());
+
+        for (i, lane) in lanes.iter_mut().enumerate() {
+            let Some((controls, local)) = lane else { continue };
+            let turned = |j: JointId, rotation: Quat| JointTransform::new(rest[j.index()].translation, rotation);
+            local[JointId::Root.index()] = JointTransform::new(controls.locator.position, root[i]);
+            local[JointId::Pelvis.index()] = JointTransform::new(pelvis_translation[i], pelvis_rotation[i]);
+            for side in Side::BOTH {
+                for (j, rotations) in JointId::leg(side).into_iter().zip(&legs[side.index()]) {
+                    local[j.index()] = turned(j, rotations[i]);
+                }
+            }
+            self.solve_upper_body(controls, local);
+        }
+    }
+
+    /// The joints above the pelvis, one dancer at a time: spine, head and ears from their
+    /// controls, arms from the relaxed solution or by IK.
+    fn solve_upper_body(&self, controls: &Controls, local: &mut Locals) {
         let rest = &self.rest;
         let turned = |j: JointId, rotation: Quat| JointTransform::new(rest[j.index()].translation, rotation);
-
-        let root = JointTransform::new(controls.locator.position, yaw_only(controls.locator.yaw));
-        let pelvis = JointTransform::new(controls.upper_body.position, controls.upper_body.rotation());
-        local[JointId::Root.index()] = root;
-        local[JointId::Pelvis.index()] = root.inverse().mul(&pelvis);
         for j in [JointId::Spine, JointId::Chest, JointId::Neck] {
             local[j.index()] = rest[j.index()];
         }
         local[JointId::Head.index()] = turned(JointId::Head, controls.head.rotation());
         local[JointId::LeftEar.index()] = turned(JointId::LeftEar, controls.left_ear.rotation());
         local[JointId::RightEar.index()] = turned(JointId::RightEar, controls.right_ear.rotation());
-
         for side in Side::BOTH {
             let hand = controls.arm(side).hand;
             let cached = &self.relaxed_arms[side.index()];
@@ -180,33 +259,11 @@ impl Rig {
                 local[j.index()] = *t;
             }
         }
-
-        // The legs in the pelvis's frame.
-        let to_pelvis = pelvis.inverse();
-        for side in Side::BOTH {
-            let [hip, knee, ankle, toes] = JointId::leg(side);
-            let foot = controls.foot(side);
-            let (turn, raise) = (yaw_only(foot.yaw), pitch_only(foot.pitch));
-            let foot_rot = turn * raise;
-            let target = to_pelvis.point(foot.ankle_with(foot_rot, dims));
-            // Where the toes point: `turn * Z` from the half-angle quaternion.
-            let toes_forward = Vec3::new(2.0 * turn.y * turn.w, 0.0, 1.0 - 2.0 * turn.y * turn.y);
-            let chain = solve_two_bone_rotations(
-                rest[hip.index()].translation,
-                target,
-                (dims.thigh, dims.shin),
-                to_pelvis.rotation * toes_forward,
-                -side.sign() * foot.knee_out,
-                Front::Bend,
-            );
-            local[hip.index()] = turned(hip, chain.upper);
-            local[knee.index()] = turned(knee, chain.hinge);
-            local[ankle.index()] = turned(ankle, chain.lower.conjugate() * (to_pelvis.rotation * foot_rot));
-            // Toes flat: undo the heel raise.
-            local[toes.index()] = turned(toes, raise.conjugate());
-        }
     }
 }
+
+/// Every joint's local transform, indexed by [`JointId::index`].
+type Locals = [JointTransform; JointId::ALL.len()];
 
 /// Two-bone IK for an arm in the chest's frame: shoulder, elbow and wrist locals reaching
 /// for `hand` (relative to the shoulder), the elbow pointing back.

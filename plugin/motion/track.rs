@@ -176,7 +176,8 @@ impl FootMotion {
         let p = self.path.at(u);
         let (a, b) = (&self.from.control, &self.to.control);
         let mut position = a.position.lerp(b.position, p);
-        position.y = mix(a.position.y, b.position.y, self.rise.at(u));
+        let rise = if self.rise == self.path { p } else { self.rise.at(u) };
+        position.y = mix(a.position.y, b.position.y, rise);
         let mut yaw = mix(a.yaw, b.yaw, p);
         let mut base = self.from.base.lerp(self.to.base, p);
         let (w0, w1) = self.lift_window;
