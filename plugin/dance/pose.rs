@@ -6,6 +6,7 @@ use std::sync::Arc;
 use bevy::prelude::*;
 
 use super::{DancerControls, DancerPose};
+use crate::motion::lanes::LANES;
 use crate::motion::{JointTransform, Rig};
 
 /// The joint entities of a dancer's skeleton, by [`JointId::index`](crate::motion::JointId::index).
@@ -15,16 +16,52 @@ pub struct DancerRig {
     pub joints: Vec<Entity>,
 }
 
-/// Solves every dancer with a rig, in parallel. Allocates nothing once poses are sized.
+/// Solves every dancer with a rig, in parallel, four dancers sharing a rig at a time
+/// ([`Rig::solve_locals`]). Allocates nothing once poses are sized.
 pub(crate) fn solve_poses(mut dancers: Query<(&DancerRig, &DancerControls, &mut DancerPose)>) {
-    dancers.par_iter_mut().for_each(|(rig, controls, mut pose)| {
+    dancers.par_iter_mut().for_each_init(SolveBatch::default, |batch, (rig, controls, mut pose)| {
         let joints = rig.joints.len();
         if pose.0.len() != joints {
             pose.0.resize(joints, JointTransform::IDENTITY);
         }
-        // Local transforms only: the joint entities' transform propagation computes the rest.
-        rig.rig.solve_local_into(&controls.0, &mut pose.0);
+        batch.push(&rig.rig, controls, pose);
     });
+}
+
+/// Dancers waiting to be solved together: up to [`LANES`] that share a rig. They are
+/// solved when the batch is full, when a dancer with another rig comes, and when the
+/// batch is dropped (at the end of each thread's share of the query).
+#[derive(Default)]
+struct SolveBatch<'w> {
+    rig: Option<&'w Arc<Rig>>,
+    dancers: [Option<(&'w DancerControls, Mut<'w, DancerPose>)>; LANES],
+    len: usize,
+}
+
+impl<'w> SolveBatch<'w> {
+    fn push(&mut self, rig: &'w Arc<Rig>, controls: &'w DancerControls, pose: Mut<'w, DancerPose>) {
+        if self.len == LANES || self.rig.is_some_and(|r| !Arc::ptr_eq(r, rig)) {
+            self.solve();
+        }
+        self.rig = Some(rig);
+        self.dancers[self.len] = Some((controls, pose));
+        self.len += 1;
+    }
+
+    fn solve(&mut self) {
+        if let Some(rig) = self.rig {
+            // Local transforms only: the joint entities' transform propagation computes the rest.
+            rig.solve_locals(self.dancers[..self.len].iter_mut().flatten().map(|(c, p)| (&c.0, p.0.as_mut_slice())));
+        }
+        self.dancers.iter_mut().for_each(|d| *d = None);
+        self.len = 0;
+    }
+}
+
+impl Drop for SolveBatch<'_> {
+    fn drop(&mut self) {
+        self.solve();
+    }
 }
 
 /// Copies solved joints into the joint entities' `Transform`s (each joint in its parent's space).

@@ -346,4 +346,41 @@ mod tests {
         assert_eq!(pose.world.capacity(), cap);
         assert_eq!(pose, rig.solve(&controls));
     }
+
+    #[test]
+    fn solving_in_lanes_gives_each_dancer_its_own_pose() {
+        let rig = Rig::default();
+        let dims = rig.skeleton().dims;
+        // Different dancers: turned, leaning, feet apart and raised, knees out, arms up.
+        let dancer = |k: usize| {
+            let k = k as f32;
+            let mut c = Controls::standing(&dims, 0.1 * k);
+            c.locator.yaw = 0.7 * k - 2.0;
+            c.upper_body.yaw = c.locator.yaw + 0.1;
+            c.upper_body.pitch = 0.05 * k;
+            c.upper_body.position.y -= 0.01 * k;
+            c.left_leg.position += Vec3::new(0.02 * k, 0.03 * (k % 3.0), -0.01 * k);
+            c.right_leg.pitch = 0.1 * (k % 4.0);
+            c.right_leg.knee_out = 0.05 * k;
+            c.left_arm.hand = Vec3::new(0.1, 0.1 * k - 0.4, 0.2);
+            c
+        };
+        for count in 0..=9 {
+            let controls: Vec<Controls> = (0..count).map(dancer).collect();
+            let mut together = vec![vec![JointTransform::IDENTITY; 22]; count];
+            rig.solve_locals(controls.iter().zip(together.iter_mut().map(Vec::as_mut_slice)));
+            for (c, pose) in controls.iter().zip(&together) {
+                let mut alone = vec![JointTransform::IDENTITY; 22];
+                rig.solve_local_into(c, &mut alone);
+                assert_eq!(pose, &alone, "{count} dancers");
+            }
+        }
+        // A slice of the wrong length is skipped, not solved into.
+        let c = dancer(1);
+        let mut short = vec![JointTransform::IDENTITY; 5];
+        let mut right = vec![JointTransform::IDENTITY; 22];
+        rig.solve_locals([(&c, short.as_mut_slice()), (&c, right.as_mut_slice())]);
+        assert!(short.iter().all(|j| *j == JointTransform::IDENTITY));
+        assert_ne!(right[JointId::LeftKnee.index()], JointTransform::IDENTITY);
+    }
 }

@@ -143,6 +143,36 @@ fn joints_carry_the_solved_pose() {
 }
 
 #[test]
+fn dancers_of_different_sizes_are_each_solved_with_their_own_rig() {
+    let mut app = app();
+    spawn_reel_with_true_beats(&mut app);
+    let troupe: Handle<Troupe> = app.world().resource::<AssetServer>().load("troupes/reel.troupe");
+    // Seven dancers, so the solve's groups of four are cut by rig changes and by the end.
+    let sizes = [0.8, 0.9, 0.9, 0.8, 1.0, 0.9, 0.9];
+    let dancers: Vec<Entity> = sizes
+        .iter()
+        .enumerate()
+        .map(|(k, &leg)| {
+            app.world_mut().spawn(Dancer::character(troupe.clone(), [1, 2, 4][k % 3]).with_leg_length(leg)).id()
+        })
+        .collect();
+    wait_until(&mut app, |app| {
+        dancers.iter().all(|&d| app.world().get::<Choreography>(d).unwrap().timeline().is_some())
+    });
+    for _ in 0..30 {
+        app.update();
+    }
+    for (&dancer, leg) in dancers.iter().zip(sizes) {
+        let rig = app.world().get::<bevy_music_dance::dance::DancerRig>(dancer).unwrap().rig.clone();
+        assert_eq!(rig.skeleton().dims.leg, leg);
+        let controls = app.world().get::<DancerControls>(dancer).unwrap().0;
+        let mut expected = vec![bevy_music_dance::motion::JointTransform::IDENTITY; rig.skeleton().joints.len()];
+        rig.solve_local_into(&controls, &mut expected);
+        assert_eq!(app.world().get::<DancerPose>(dancer).unwrap().0, expected, "dancer with {leg} m legs");
+    }
+}
+
+#[test]
 fn a_groove_dancer_moves_on_the_beats_of_its_mapping_script() {
     let mut app = app();
     let (song, map) = spawn_reel_with_true_beats(&mut app);
