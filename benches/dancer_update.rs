@@ -9,7 +9,7 @@ use std::hint::black_box;
 use bevy_music_dance::analysis::BeatMap;
 use bevy_music_dance::choreo::style::StyleCatalog;
 use bevy_music_dance::choreo::{CompileSettings, PrimitiveRegistry, SampleCursor, Timeline, compile};
-use bevy_music_dance::motion::{Controls, Pose, Rig, Skeleton};
+use bevy_music_dance::motion::{Controls, JointTransform, Pose, Rig, Skeleton};
 use bevy_music_dance::script::{ResolveOptions, resolve_dance};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
@@ -19,11 +19,13 @@ CLICKZIGZAG 2; CUT; CUTBACK; ZIGZAG 2; TURN: Left 2; STEPFORWARD 4; STEPBACK 2;\
 
 const SIZES: [usize; 4] = [1, 100, 1_000, 10_000];
 
-/// One troupe's buffers: each dancer's controls, pose and sample cursor, and its place in
-/// the dance (dancers spread over the dance: an unsynchronised troupe, the costliest case).
+/// One troupe's buffers: each dancer's controls, sample cursor, joint locals (what the ECS
+/// keeps in `DancerPose`) and full pose, and its place in the dance (dancers spread over
+/// the dance: an unsynchronised troupe, the costliest case).
 struct Troupe {
     controls: Vec<Controls>,
     cursors: Vec<SampleCursor>,
+    locals: Vec<Vec<JointTransform>>,
     poses: Vec<Pose>,
     offsets: Vec<f64>,
     /// When the dance ends (dancers loop it).
@@ -35,6 +37,7 @@ impl Troupe {
         Self {
             controls: vec![Controls::default(); size],
             cursors: vec![SampleCursor::default(); size],
+            locals: vec![vec![JointTransform::IDENTITY; rig.skeleton().joints.len()]; size],
             poses: vec![Pose::new(rig.skeleton()); size],
             offsets: (0..size).map(|i| (i as f64 * 0.0173) % end).collect(),
             end,
@@ -51,7 +54,7 @@ fn timeline() -> Timeline {
 
 /// What the troupe does with its sampled controls (a call through a pointer: nanoseconds
 /// against a frame's milliseconds).
-type Solve<'a> = &'a dyn Fn(&[Controls], &mut [Pose]);
+type Solve<'a> = &'a dyn Fn(&[Controls], &mut [Vec<JointTransform>], &mut [Pose]);
 
 impl Troupe {
     /// One 60 Hz frame: each dancer samples the timeline at its own song time `now + offset`,
@@ -61,8 +64,8 @@ impl Troupe {
         for ((controls, cursor), offset) in self.controls.iter_mut().zip(&mut self.cursors).zip(&self.offsets) {
             timeline.sample_with((now + offset) % end, cursor, controls);
         }
-        solve(&self.controls, &mut self.poses);
-        black_box(&self.poses);
+        solve(&self.controls, &mut self.locals, &mut self.poses);
+        black_box((&self.locals, &self.poses));
     }
 }
 
@@ -79,16 +82,16 @@ fn bench(c: &mut Criterion) {
     // SIMD lane group and one dancer at a time; locals plus stage-space transforms (export,
     // debugging).
     let solvers: [(&str, Solve); 4] = [
-        ("sample", &|_, _| {}),
-        ("sample_and_local_ik", &|controls, poses| {
-            rig.solve_locals(controls.iter().zip(poses.iter_mut().map(|p| p.local.as_mut_slice())))
+        ("sample", &|_, _, _| {}),
+        ("sample_and_local_ik", &|controls, locals, _| {
+            rig.solve_locals(controls.iter().zip(locals.iter_mut().map(Vec::as_mut_slice)))
         }),
-        ("sample_and_local_ik_each", &|controls, poses| {
-            for (c, pose) in controls.iter().zip(poses) {
-                rig.solve_local_into(c, &mut pose.local)
+        ("sample_and_local_ik_each", &|controls, locals, _| {
+            for (c, local) in controls.iter().zip(locals) {
+                rig.solve_local_into(c, local)
             }
         }),
-        ("sample_and_ik", &|controls, poses| {
+        ("sample_and_ik", &|controls, _, poses| {
             for (c, pose) in controls.iter().zip(poses) {
                 rig.solve_into(c, pose)
             }

@@ -5,7 +5,7 @@
 use std::ops::{Add, Mul, Neg, Sub};
 
 use glam::{Quat, Vec3};
-use wide::{CmpLe, f32x4};
+use wide::{CmpLe, CmpNe, f32x4};
 
 /// How many lanes the solve runs in.
 pub const LANES: usize = 4;
@@ -45,6 +45,15 @@ pub fn gather(f: impl Fn(usize) -> f32) -> F4 {
     F4::new([f(0), f(1), f(2), f(3)])
 }
 
+/// Sine and cosine of half of each lane's angle; no trigonometry when every angle is 0
+/// (a dancer's lean and heel raises mostly are).
+fn half_sin_cos(angle: F4) -> (F4, F4) {
+    if angle.cmp_ne(F4::ZERO).none() {
+        return (F4::ZERO, F4::ONE);
+    }
+    (angle * F4::splat(0.5)).sin_cos()
+}
+
 impl Vec3x4 {
     pub fn splat(v: Vec3) -> Self {
         Self { x: F4::splat(v.x), y: F4::splat(v.y), z: F4::splat(v.z) }
@@ -60,10 +69,13 @@ impl Vec3x4 {
         Vec3::new(lane(self.x, i), lane(self.y, i), lane(self.z, i))
     }
 
-    /// Every lane's vector (one transpose, cheaper than four [`Vec3x4::lane`] calls).
+    /// Every lane's vector (one transpose in registers, cheaper than four
+    /// [`Vec3x4::lane`] calls).
     pub fn lanes(&self) -> [Vec3; LANES] {
-        let (x, y, z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
-        std::array::from_fn(|i| Vec3::new(x[i], y[i], z[i]))
+        F4::transpose([self.x, self.y, self.z, F4::ZERO]).map(|v| {
+            let [x, y, z, _] = v.to_array();
+            Vec3::new(x, y, z)
+        })
     }
 
     pub fn dot(self, o: Self) -> F4 {
@@ -127,21 +139,21 @@ impl Quatx4 {
         Quat::from_xyzw(lane(self.x, i), lane(self.y, i), lane(self.z, i), lane(self.w, i))
     }
 
-    /// Every lane's quaternion (one transpose, cheaper than four [`Quatx4::lane`] calls).
+    /// Every lane's quaternion (one transpose in registers, cheaper than four
+    /// [`Quatx4::lane`] calls).
     pub fn lanes(&self) -> [Quat; LANES] {
-        let (x, y, z, w) = (self.x.to_array(), self.y.to_array(), self.z.to_array(), self.w.to_array());
-        std::array::from_fn(|i| Quat::from_xyzw(x[i], y[i], z[i], w[i]))
+        F4::transpose([self.x, self.y, self.z, self.w]).map(|v| Quat::from_array(v.to_array()))
     }
 
     /// A turn of `angle` radians about X.
     pub fn about_x(angle: F4) -> Self {
-        let (sin, cos) = (angle * F4::splat(0.5)).sin_cos();
+        let (sin, cos) = half_sin_cos(angle);
         Self::x_turn(sin, cos)
     }
 
     /// A turn of `angle` radians about Y.
     pub fn about_y(angle: F4) -> Self {
-        let (sin, cos) = (angle * F4::splat(0.5)).sin_cos();
+        let (sin, cos) = half_sin_cos(angle);
         Self { x: F4::ZERO, y: sin, z: F4::ZERO, w: cos }
     }
 
@@ -225,6 +237,7 @@ mod tests {
         for i in 0..LANES {
             assert!((r4.lane(i) - q[i] * v[i]).length() < 1e-5);
             assert!(p4.lane(i).abs_diff_eq(q[i] * q[3 - i], 1e-6));
+            assert_eq!((q4.lanes()[i], v4.lanes()[i]), (q4.lane(i), v4.lane(i)));
             let frame = Mat3::from_quat(q[i]);
             let back = Quatx4::from_axes(
                 Vec3x4::splat(frame.x_axis),
@@ -235,6 +248,7 @@ mod tests {
             assert!(back.abs_diff_eq(q[i], 1e-5) || back.abs_diff_eq(-q[i], 1e-5), "{back} vs {}", q[i]);
         }
         let yp = Quatx4::about_y(gather(|i| i as f32 - 1.5)) * Quatx4::about_x(gather(|i| 0.3 * i as f32));
+        assert_eq!(Quatx4::about_x(F4::ZERO).lanes(), [Quat::IDENTITY; LANES]);
         for i in 0..LANES {
             let expected = Quat::from_rotation_y(i as f32 - 1.5) * Quat::from_rotation_x(0.3 * i as f32);
             assert!(yp.lane(i).abs_diff_eq(expected, 1e-6));
