@@ -73,7 +73,8 @@ impl Timeline {
     }
 
     /// Writes every control's pose at song time `t` into `out`: a binary search per
-    /// track and a curve evaluation; no allocation. See [`Timeline::sample_with`].
+    /// track and a curve evaluation; no allocation. A dancer sampled frame after frame
+    /// does better with [`Timeline::sample_with`].
     pub fn sample_into(&self, t: f64, out: &mut Controls) {
         self.sample_from(t, &mut SampleCursor::default(), out);
     }

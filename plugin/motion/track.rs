@@ -1,6 +1,7 @@
 //! Primitive evaluation: each control's motion over time as a sorted track of
 //! parametric segments (from/to keys plus the thesis curves). Sampling a track is a
-//! binary search and one curve evaluation; it never allocates.
+//! lookup (a binary search, or a step from a [`TrackCursor`]) and one curve evaluation;
+//! it never allocates.
 
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
