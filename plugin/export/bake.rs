@@ -2,7 +2,7 @@
 //! by the rig, every joint's local transform at every frame. Both file writers (BVH, glTF)
 //! take this clip, so they write the same motion.
 
-use crate::choreo::Timeline;
+use crate::choreo::{SampleCursor, Timeline};
 use crate::motion::{Controls, JointId, JointTransform, Rig, Skeleton};
 
 /// The most frames one clip may have (about nine hours at 30 fps): a bad duration or frame
@@ -90,12 +90,17 @@ pub fn bake(timeline: &Timeline, duration: f64, fps: f64) -> Result<BakedClip, B
     let frames = frame_count(duration, fps)?;
     let rig = Rig::new(Skeleton::built_in(timeline.dims));
     let n = rig.skeleton().joints.len();
+    let mut cursor = SampleCursor::default();
+    let controls: Vec<Controls> = (0..frames)
+        .map(|f| {
+            let mut controls = Controls::default();
+            timeline.sample_with(f as f64 / fps, &mut cursor, &mut controls);
+            controls
+        })
+        .collect();
     let mut local = vec![JointTransform::IDENTITY; frames * n];
-    let mut controls = Controls::default();
-    for (f, pose) in local.chunks_exact_mut(n).enumerate() {
-        timeline.sample_into(f as f64 / fps, &mut controls);
-        rig.solve_local_into(&controls, pose);
-    }
+    // The frames solve like a troupe: four per SIMD lane group.
+    rig.solve_locals(controls.iter().zip(local.chunks_exact_mut(n)));
     Ok(BakedClip { skeleton: rig.skeleton().clone(), fps, local })
 }
 
