@@ -1,5 +1,5 @@
 //! Baking dances into files for Blender and Maya: a compiled timeline sampled at a frame
-//! rate and solved by the rig ([`bake`]), written as BVH ([`write_bvh`]) and as glTF binary
+//! rate and solved by the rig ([`bake`](fn@bake)), written as BVH ([`write_bvh`]) and as glTF binary
 //! with the built-in character's skinned mesh ([`write_glb`]). The thesis baked its IK
 //! keys inside Maya; this does the same without it. Pure Rust, no bevy types.
 //!
