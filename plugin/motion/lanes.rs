@@ -125,11 +125,8 @@ impl Mul<F4> for Vec3x4 {
 }
 
 impl Quatx4 {
-    pub fn splat(q: Quat) -> Self {
-        Self { x: F4::splat(q.x), y: F4::splat(q.y), z: F4::splat(q.z), w: F4::splat(q.w) }
-    }
-
     /// A quaternion per lane, from `f(lane)`.
+    #[cfg(test)]
     pub fn gather(f: impl Fn(usize) -> Quat) -> Self {
         let q = [f(0), f(1), f(2), f(3)];
         Self { x: gather(|i| q[i].x), y: gather(|i| q[i].y), z: gather(|i| q[i].z), w: gather(|i| q[i].w) }

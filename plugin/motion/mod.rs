@@ -6,7 +6,7 @@ pub mod controls;
 pub mod curve;
 pub mod dims;
 pub mod ik;
-pub mod lanes;
+pub(crate) mod lanes;
 pub mod offset;
 pub mod rig;
 pub mod skeleton;
