@@ -16,8 +16,8 @@ pub struct DancerRig {
     pub joints: Vec<Entity>,
 }
 
-/// Solves every dancer with a rig, in parallel, four dancers sharing a rig at a time
-/// ([`Rig::solve_locals`]). Allocates nothing once poses are sized.
+/// Solves every dancer with a rig, in parallel, four dancers at a time
+/// ([`Rig::solve_each`]). Allocates nothing once poses are sized.
 pub(crate) fn solve_poses(mut dancers: Query<(&DancerRig, &DancerControls, &mut DancerPose)>) {
     dancers.par_iter_mut().for_each_init(SolveBatch::default, |batch, (rig, controls, mut pose)| {
         let joints = rig.joints.len();
@@ -28,31 +28,27 @@ pub(crate) fn solve_poses(mut dancers: Query<(&DancerRig, &DancerControls, &mut 
     });
 }
 
-/// Dancers waiting to be solved together: up to [`LANES`] that share a rig. They are
-/// solved when the batch is full, when a dancer with another rig comes, and when the
-/// batch is dropped (at the end of each thread's share of the query).
+/// Dancers waiting to be solved together, up to [`LANES`]. They are solved when the
+/// batch is full and when it is dropped (at the end of each thread's share of the query).
 #[derive(Default)]
 struct SolveBatch<'w> {
-    rig: Option<&'w Arc<Rig>>,
-    dancers: [Option<(&'w DancerControls, Mut<'w, DancerPose>)>; LANES],
+    dancers: [Option<(&'w Rig, &'w DancerControls, Mut<'w, DancerPose>)>; LANES],
     len: usize,
 }
 
 impl<'w> SolveBatch<'w> {
-    fn push(&mut self, rig: &'w Arc<Rig>, controls: &'w DancerControls, pose: Mut<'w, DancerPose>) {
-        if self.len == LANES || self.rig.is_some_and(|r| !Arc::ptr_eq(r, rig)) {
+    fn push(&mut self, rig: &'w Rig, controls: &'w DancerControls, pose: Mut<'w, DancerPose>) {
+        self.dancers[self.len] = Some((rig, controls, pose));
+        self.len += 1;
+        if self.len == LANES {
             self.solve();
         }
-        self.rig = Some(rig);
-        self.dancers[self.len] = Some((controls, pose));
-        self.len += 1;
     }
 
     fn solve(&mut self) {
-        if let Some(rig) = self.rig {
-            // Local transforms only: the joint entities' transform propagation computes the rest.
-            rig.solve_locals(self.dancers[..self.len].iter_mut().flatten().map(|(c, p)| (&c.0, p.0.as_mut_slice())));
-        }
+        // Local transforms only: the joint entities' transform propagation computes the rest.
+        let dancers = self.dancers[..self.len].iter_mut().flatten();
+        Rig::solve_each(dancers.map(|(rig, c, p)| (*rig, &c.0, p.0.as_mut_slice())));
         self.dancers.iter_mut().for_each(|d| *d = None);
         self.len = 0;
     }

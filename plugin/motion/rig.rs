@@ -147,42 +147,49 @@ impl Rig {
     /// along the toes turned by `knee_out`, arms by two-bone IK to the hand targets (elbows
     /// pointing back), head and ears from their controls; the toes stay flat on the floor
     /// when the heel is raised. The cheapest way to drive entities: no stage-space
-    /// transforms are computed. Many dancers sharing a rig solve faster with
-    /// [`Rig::solve_locals`].
+    /// transforms are computed. Many dancers solve faster together, with
+    /// [`Rig::solve_locals`] or [`Rig::solve_each`].
     pub fn solve_local_into(&self, controls: &Controls, local: &mut [JointTransform]) {
         if let Ok(local) = <&mut Locals>::try_from(local) {
-            self.solve_lanes(&mut [Some((controls, local)), None, None, None]);
+            Self::solve_lanes(&mut [Some((self, controls, local)), None, None, None]);
         }
     }
 
     /// [`Rig::solve_local_into`] for every `(controls, local)` pair, four dancers at a
     /// time: the legs and the body of four dancers are solved together, one per SIMD
     /// lane, for about the cost of one.
-    pub fn solve_locals<'a>(&self, dancers: impl IntoIterator<Item = (&'a Controls, &'a mut [JointTransform])>) {
-        let mut lanes: [Option<(&Controls, &mut Locals)>; LANES] = Default::default();
+    pub fn solve_locals<'a>(&'a self, dancers: impl IntoIterator<Item = (&'a Controls, &'a mut [JointTransform])>) {
+        Self::solve_each(dancers.into_iter().map(|(controls, local)| (self, controls, local)));
+    }
+
+    /// [`Rig::solve_locals`] for dancers that may each have their own rig (their own
+    /// size): four at a time whatever their rigs.
+    pub fn solve_each<'a>(dancers: impl IntoIterator<Item = (&'a Rig, &'a Controls, &'a mut [JointTransform])>) {
+        let mut lanes: [Option<(&Rig, &Controls, &mut Locals)>; LANES] = Default::default();
         let mut filled = 0;
-        for (controls, local) in dancers {
+        for (rig, controls, local) in dancers {
             let Ok(local) = <&mut Locals>::try_from(local) else { continue };
-            lanes[filled] = Some((controls, local));
+            lanes[filled] = Some((rig, controls, local));
             filled += 1;
             if filled == LANES {
-                self.solve_lanes(&mut lanes);
+                Self::solve_lanes(&mut lanes);
                 filled = 0;
             }
         }
         if filled > 0 {
             lanes[filled..].fill_with(|| None);
-            self.solve_lanes(&mut lanes);
+            Self::solve_lanes(&mut lanes);
         }
     }
 
-    /// Solves the dancers in `lanes` (the first is always there; empty lanes compute a
-    /// copy of it and are not written).
-    fn solve_lanes(&self, lanes: &mut [Option<(&Controls, &mut Locals)>; LANES]) {
-        let Some(first) = lanes[0].as_ref().map(|(c, _)| *c) else { return };
-        let controls: [&Controls; LANES] = std::array::from_fn(|i| lanes[i].as_ref().map_or(first, |(c, _)| *c));
-        let c = |i: usize| controls[i];
-        let (dims, rest) = (&self.skeleton.dims, &self.rest);
+    /// Solves the dancers in `lanes`, each with its rig (the first is always there;
+    /// empty lanes compute a copy of it and are not written).
+    fn solve_lanes(lanes: &mut [Option<(&Rig, &Controls, &mut Locals)>; LANES]) {
+        let Some(first) = lanes[0].as_ref().map(|(r, c, _)| (*r, *c)) else { return };
+        let dancers: [(&Rig, &Controls); LANES] =
+            std::array::from_fn(|i| lanes[i].as_ref().map_or(first, |(r, c, _)| (*r, *c)));
+        let c = |i: usize| dancers[i].1;
+        let dims = |i: usize| &dancers[i].0.skeleton.dims;
         let root = Quatx4::about_y(gather(|i| c(i).locator.yaw));
         let (root_position, pelvis_position) =
             (Vec3x4::gather(|i| c(i).locator.position), Vec3x4::gather(|i| c(i).upper_body.position));
@@ -193,7 +200,8 @@ impl Rig {
 
         // The legs in the pelvis's frame.
         let to_pelvis = pelvis.conjugate();
-        let ankle_offset = Vec3x4::splat(Vec3::new(0.0, -dims.ankle_height, dims.ball_forward));
+        let ankle_offset = Vec3x4::gather(|i| Vec3::new(0.0, -dims(i).ankle_height, dims(i).ball_forward));
+        let lengths = (gather(|i| dims(i).thigh), gather(|i| dims(i).shin));
         let mut legs = [[[Quat::IDENTITY; LANES]; 4]; 2];
         for side in Side::BOTH {
             let foot = |i: usize| c(i).foot(side);
@@ -204,11 +212,11 @@ impl Rig {
             // Where the toes point: `turn * Z` from the half-angle quaternion.
             let two = F4::splat(2.0);
             let toes_forward = Vec3x4 { x: two * turn.y * turn.w, y: F4::ZERO, z: F4::ONE - two * turn.y * turn.y };
-            let hip = rest[JointId::leg(side)[0].index()].translation;
+            let hip = JointId::leg(side)[0].index();
             let chain = Chainsx4::new(
-                Vec3x4::splat(hip),
+                Vec3x4::gather(|i| dancers[i].0.rest[hip].translation),
                 to_pelvis.rotate(ankle - pelvis_position),
-                (F4::splat(dims.thigh), F4::splat(dims.shin)),
+                lengths,
                 to_pelvis.rotate(toes_forward),
                 gather(|i| -side.sign() * foot(i).knee_out),
             );
@@ -221,8 +229,8 @@ impl Rig {
             (root.lanes(), pelvis_translation.lanes(), pelvis_rotation.lanes());
 
         for (i, lane) in lanes.iter_mut().enumerate() {
-            let Some((controls, local)) = lane else { continue };
-            let turned = |j: JointId, rotation: Quat| JointTransform::new(rest[j.index()].translation, rotation);
+            let Some((rig, controls, local)) = lane else { continue };
+            let turned = |j: JointId, rotation: Quat| JointTransform::new(rig.rest[j.index()].translation, rotation);
             local[JointId::Root.index()] = JointTransform::new(controls.locator.position, root[i]);
             local[JointId::Pelvis.index()] = JointTransform::new(pelvis_translation[i], pelvis_rotation[i]);
             for side in Side::BOTH {
@@ -230,7 +238,7 @@ impl Rig {
                     local[j.index()] = turned(j, rotations[i]);
                 }
             }
-            self.solve_upper_body(controls, local);
+            rig.solve_upper_body(controls, local);
         }
     }
 
@@ -374,6 +382,17 @@ mod tests {
                 rig.solve_local_into(c, &mut alone);
                 assert_eq!(pose, &alone, "{count} dancers");
             }
+        }
+        // Dancers of three sizes in the same lane groups: each gets its own rig's pose.
+        let rigs = [0.8, 0.9, 1.05].map(|leg| Rig::new(Skeleton::built_in(BodyDims::from_leg_length(leg))));
+        let controls: Vec<Controls> = (0..7).map(dancer).collect();
+        let mut together = vec![vec![JointTransform::IDENTITY; 22]; 7];
+        let mixed = controls.iter().zip(together.iter_mut()).enumerate();
+        Rig::solve_each(mixed.map(|(k, (c, local))| (&rigs[k % 3], c, local.as_mut_slice())));
+        for (k, (c, pose)) in controls.iter().zip(&together).enumerate() {
+            let mut alone = vec![JointTransform::IDENTITY; 22];
+            rigs[k % 3].solve_local_into(c, &mut alone);
+            assert_eq!(pose, &alone, "dancer {k}");
         }
         // A slice of the wrong length is skipped, not solved into.
         let c = dancer(1);
