@@ -86,7 +86,7 @@ fn bench(c: &mut Criterion) {
         ("sample_and_local_ik", &|controls, locals, _| {
             rig.solve_locals(controls.iter().zip(locals.iter_mut().map(Vec::as_mut_slice)))
         }),
-        ("sample_and_local_ik_each", &|controls, locals, _| {
+        ("sample_and_local_ik_one_by_one", &|controls, locals, _| {
             for (c, local) in controls.iter().zip(locals) {
                 rig.solve_local_into(c, local)
             }
