@@ -87,9 +87,9 @@ impl Timeline {
         self.sample_from(t, cursor, out);
     }
 
-    /// The upper body stays halfway between
-    /// the feet's bases at standing height, raised with the supporting foot's heel and by
-    /// jumps, and lowered where a foot would otherwise be out of the leg's reach.
+    /// The sample itself. The upper body stays halfway between the feet's bases at
+    /// standing height, raised with the supporting foot's heel and by jumps, and lowered
+    /// where a foot would otherwise be out of the leg's reach.
     fn sample_from(&self, t: f64, cursor: &mut SampleCursor, out: &mut Controls) {
         let d = &self.dims;
         let tracks = &self.tracks;

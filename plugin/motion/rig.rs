@@ -150,9 +150,7 @@ impl Rig {
     /// transforms are computed. Many dancers solve faster together, with
     /// [`Rig::solve_locals`] or [`Rig::solve_each`].
     pub fn solve_local_into(&self, controls: &Controls, local: &mut [JointTransform]) {
-        if let Ok(local) = <&mut Locals>::try_from(local) {
-            Self::solve_lanes(&mut [Some((self, controls, local)), None, None, None]);
-        }
+        LaneGroup::default().push(self, controls, local);
     }
 
     /// [`Rig::solve_local_into`] for every `(controls, local)` pair, four dancers at a
@@ -165,21 +163,15 @@ impl Rig {
     /// [`Rig::solve_locals`] for dancers that may each have their own rig (their own
     /// size): four at a time whatever their rigs.
     pub fn solve_each<'a>(dancers: impl IntoIterator<Item = (&'a Rig, &'a Controls, &'a mut [JointTransform])>) {
-        let mut lanes: [Option<(&Rig, &Controls, &mut Locals)>; LANES] = Default::default();
-        let mut filled = 0;
+        let mut group = LaneGroup::default();
         for (rig, controls, local) in dancers {
-            let Ok(local) = <&mut Locals>::try_from(local) else { continue };
-            lanes[filled] = Some((rig, controls, local));
-            filled += 1;
-            if filled == LANES {
-                Self::solve_lanes(&mut lanes);
-                filled = 0;
-            }
+            group.push(rig, controls, local);
         }
-        if filled > 0 {
-            lanes[filled..].fill_with(|| None);
-            Self::solve_lanes(&mut lanes);
-        }
+    }
+
+    /// Joint `j` at its rest offset, turned by `rotation`.
+    fn turned(&self, j: JointId, rotation: Quat) -> JointTransform {
+        JointTransform::new(self.rest[j.index()].translation, rotation)
     }
 
     /// Solves the dancers in `lanes`, each with its rig (the first is always there;
@@ -230,12 +222,11 @@ impl Rig {
 
         for (i, lane) in lanes.iter_mut().enumerate() {
             let Some((rig, controls, local)) = lane else { continue };
-            let turned = |j: JointId, rotation: Quat| JointTransform::new(rig.rest[j.index()].translation, rotation);
             local[JointId::Root.index()] = JointTransform::new(controls.locator.position, root[i]);
             local[JointId::Pelvis.index()] = JointTransform::new(pelvis_translation[i], pelvis_rotation[i]);
             for side in Side::BOTH {
                 for (j, rotations) in JointId::leg(side).into_iter().zip(&legs[side.index()]) {
-                    local[j.index()] = turned(j, rotations[i]);
+                    local[j.index()] = rig.turned(j, rotations[i]);
                 }
             }
             rig.solve_upper_body(controls, local);
@@ -246,13 +237,12 @@ impl Rig {
     /// controls, arms from the relaxed solution or by IK.
     fn solve_upper_body(&self, controls: &Controls, local: &mut Locals) {
         let rest = &self.rest;
-        let turned = |j: JointId, rotation: Quat| JointTransform::new(rest[j.index()].translation, rotation);
         for j in [JointId::Spine, JointId::Chest, JointId::Neck] {
             local[j.index()] = rest[j.index()];
         }
-        local[JointId::Head.index()] = turned(JointId::Head, controls.head.rotation());
-        local[JointId::LeftEar.index()] = turned(JointId::LeftEar, controls.left_ear.rotation());
-        local[JointId::RightEar.index()] = turned(JointId::RightEar, controls.right_ear.rotation());
+        local[JointId::Head.index()] = self.turned(JointId::Head, controls.head.rotation());
+        local[JointId::LeftEar.index()] = self.turned(JointId::LeftEar, controls.left_ear.rotation());
+        local[JointId::RightEar.index()] = self.turned(JointId::RightEar, controls.right_ear.rotation());
         for side in Side::BOTH {
             let hand = controls.arm(side).hand;
             let cached = &self.relaxed_arms[side.index()];
@@ -272,6 +262,40 @@ impl Rig {
 
 /// Every joint's local transform, indexed by [`JointId::index`].
 type Locals = [JointTransform; JointId::ALL.len()];
+
+/// Dancers waiting to be solved together: a group is solved as soon as it holds
+/// [`LANES`] dancers, and what is left when it is dropped. A slice of the wrong length
+/// for its rig is skipped.
+#[derive(Default)]
+pub(crate) struct LaneGroup<'a> {
+    lanes: [Option<(&'a Rig, &'a Controls, &'a mut Locals)>; LANES],
+    len: usize,
+}
+
+impl<'a> LaneGroup<'a> {
+    pub(crate) fn push(&mut self, rig: &'a Rig, controls: &'a Controls, local: &'a mut [JointTransform]) {
+        let Ok(local) = <&mut Locals>::try_from(local) else { return };
+        self.lanes[self.len] = Some((rig, controls, local));
+        self.len += 1;
+        if self.len == LANES {
+            self.solve();
+        }
+    }
+
+    fn solve(&mut self) {
+        if self.len > 0 {
+            Rig::solve_lanes(&mut self.lanes);
+        }
+        self.lanes.iter_mut().for_each(|lane| *lane = None);
+        self.len = 0;
+    }
+}
+
+impl Drop for LaneGroup<'_> {
+    fn drop(&mut self) {
+        self.solve();
+    }
+}
 
 /// Two-bone IK for an arm in the chest's frame: shoulder, elbow and wrist locals reaching
 /// for `hand` (relative to the shoulder), the elbow pointing back.
