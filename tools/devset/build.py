@@ -3,12 +3,15 @@
 
     apt-get install freedoom fluidsynth fluid-soundfont-gm
     python3 tools/devset/build.py OUT_DIR [WAD ...]
+    python3 tools/devset/build.py --held-out OUT_DIR [WAD ...]
 
 Extracts the MIDI music of Freedoom's WAD files (default: the two Debian ones), renders the
-songs listed in SONGS with fluidsynth at 44.1 kHz (FluidR3 GM soundfont, its default reverb
-and chorus), trims the trailing silence fluidsynth adds, and writes `X.wav` + `X.beats`
-(exact beat times from the MIDI tempo map, see midi_beats.py) into OUT_DIR. Standard library
-plus the fluidsynth program only. The WAVs are large: keep OUT_DIR out of git.
+songs listed in SONGS (with --held-out: every other song, see held_out) with fluidsynth at
+44.1 kHz (FluidR3 GM soundfont, its default reverb and chorus), trims the trailing silence
+fluidsynth adds, and writes `X.wav` + `X.beats` (exact beat times from the MIDI tempo map,
+see midi_beats.py) into OUT_DIR. Songs whose notes do not follow their tempo map, or that
+are too short to score, are skipped with the reason. Standard library plus the fluidsynth
+program only. The WAVs are large: keep OUT_DIR out of git.
 """
 import os
 import struct
@@ -21,6 +24,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import midi_beats  # noqa: E402
 
 SOUNDFONT = '/usr/share/sounds/sf2/FluidR3_GM.sf2'
+# Songs shorter than this are skipped: too short to score once the first 5 s are ignored.
+MIN_SECONDS = 30.0
 DEFAULT_WADS = ['/usr/share/games/doom/freedoom1.wad', '/usr/share/games/doom/freedoom2.wad']
 
 # Chosen for variety: slow and fast, 3/4, 6/8 and 7/4 meters, and tempo changes
@@ -50,6 +55,28 @@ def wad_songs(path):
             yield f'{stem}_{name}', blob
 
 
+def held_out(midis):
+    """The songs the analysis was never tuned on: every song not in SONGS, less exact
+    copies of a song already taken. The rule was fixed before these songs were scored."""
+    taken = {midis[name] for name in SONGS if name in midis}
+    names = []
+    for name in sorted(midis):
+        if name not in SONGS and midis[name] not in taken:
+            taken.add(midis[name])
+            names.append(name)
+    return names
+
+
+def unusable(mid):
+    """Why a MIDI file gives no beat truth to score against, or None."""
+    if not midi_beats.has_grid(mid):
+        return 'its notes do not follow its tempo map'
+    beats = midi_beats.beats(mid)[0]
+    if not beats or beats[-1][0] < MIN_SECONDS:
+        return f'shorter than {MIN_SECONDS:.0f} s'
+    return None
+
+
 def trim_trailing_silence(path, threshold=1e-4):
     """Cuts the file after its last sample above `threshold` of full scale (plus 0.5 s)."""
     with wave.open(path, 'rb') as w:
@@ -70,16 +97,24 @@ def trim_trailing_silence(path, threshold=1e-4):
 def main(args):
     if not args:
         raise SystemExit(__doc__)
+    held = args[0] == '--held-out'
+    if held:
+        args = args[1:]
     out, wads = args[0], args[1:] or DEFAULT_WADS
     os.makedirs(out, exist_ok=True)
     midis = dict(song for wad in wads for song in wad_songs(wad))
-    for name in SONGS:
+    for name in held_out(midis) if held else SONGS:
         if name not in midis:
             print(f'{name}: not in the WADs, skipped')
             continue
         mid, wav = os.path.join(out, name + '.mid'), os.path.join(out, name + '.wav')
         with open(mid, 'wb') as f:
             f.write(midis[name])
+        reason = unusable(mid)
+        if reason:
+            os.remove(mid)
+            print(f'{name}: {reason}, skipped')
+            continue
         subprocess.run(['fluidsynth', '-ni', '-q', '-r', '44100', '-F', wav, SOUNDFONT, mid],
                        check=True, stdout=subprocess.DEVNULL)
         trim_trailing_silence(wav)

@@ -2,13 +2,18 @@
 """Exact beat times of a standard MIDI file, from its tempo map and time signatures.
 
     python3 midi_beats.py song.mid            > song.beats   # one beat per line: seconds TAB beat-in-bar
-    python3 midi_beats.py --info song.mid ...                  # tempo/meter summary per file
+    python3 midi_beats.py --info song.mid ...                  # tempo/meter/grid summary per file
 
 Standard library only. The beat is the quarter note, except in compound meters
 (6/8, 9/8, 12/8 and their /16 forms) where it is the dotted note that groups three
 subdivisions, which is what a listener taps. Beats are listed from the bar line at or
 before the first note to the end of the last note, so the truth never asks for beats
 in silence.
+
+A tempo map is only a beat truth when the notes follow it: `has_grid` checks that the
+note onsets cluster at some position within the 16th note. Files converted from Doom's
+MUS format with a fixed tick clock (140 ticks/s written as 89 ticks per quarter at
+95 BPM) have a tempo map with no relation to the music, and fail the check.
 """
 import struct
 import sys
@@ -25,7 +30,7 @@ def read_vlq(data, pos):
 
 
 def parse(path):
-    """Returns (ticks_per_quarter, tempo events, time signatures, first note tick, last note-off tick)."""
+    """Returns (ticks_per_quarter, tempo events, time signatures, note-on ticks, last note-off tick)."""
     data = open(path, 'rb').read()
     if data[:4] != b'MThd':
         raise SystemExit(f'{path}: not a standard MIDI file')
@@ -34,7 +39,7 @@ def parse(path):
     if division & 0x8000:
         raise SystemExit(f'{path}: SMPTE time division is not supported')
     tempos, sigs = [], []
-    first_note, last_off = None, 0
+    onsets, last_off = [], 0
     pos = 8 + hlen
     for _ in range(ntracks):
         if data[pos:pos + 4] != b'MTrk':
@@ -70,7 +75,7 @@ def parse(path):
             a, v = data[p], (data[p + 1] if size == 2 else 0)
             p += size
             if kind == 0x90 and v > 0:
-                first_note = tick if first_note is None else min(first_note, tick)
+                onsets.append(tick)
             if kind == 0x80 or (kind == 0x90 and v == 0):
                 last_off = max(last_off, tick)
         pos = end
@@ -78,7 +83,7 @@ def parse(path):
     # (what a sequencer playing the tracks in order does).
     tempos.sort(key=lambda e: e[0])
     sigs.sort(key=lambda e: e[0])
-    return division, tempos, sigs, first_note or 0, last_off
+    return division, tempos, sigs, onsets, last_off
 
 
 class TempoMap:
@@ -121,7 +126,8 @@ def beat_unit(division, num, den):
 
 
 def beats(path):
-    division, tempos, sigs, first, last = parse(path)
+    division, tempos, sigs, onsets, last = parse(path)
+    first = min(onsets, default=0)
     tmap = TempoMap(division, tempos)
     out = []
     # Walk bar by bar from tick 0 so that beat-in-bar follows the time signatures.
@@ -139,13 +145,34 @@ def beats(path):
     return [(tmap.seconds(t), k) for t, k in out if t >= first_bar], tmap, sigs, first, last
 
 
+# On a grid, the most common tenth of the 16th note holds at least twice the share of
+# onsets that uniform positions would give it. Measured on Freedoom: 0.34 and more for
+# the sequenced songs, 0.10-0.11 for the converted ones.
+GRID_SHARE = 0.2
+
+
+def grid_share(path):
+    """The share of note onsets in the most common tenth of the 16th note."""
+    division, _, _, onsets, _ = parse(path)
+    counts = [0] * 10
+    for tick in onsets:
+        counts[int(tick * 40 / division) % 10] += 1
+    return max(counts) / max(1, len(onsets))
+
+
+def has_grid(path):
+    return grid_share(path) >= GRID_SHARE
+
+
 def info(path):
-    division, tempos, sigs, first, last = parse(path)
+    division, tempos, sigs, onsets, last = parse(path)
     tmap = TempoMap(division, tempos)
     bpms = sorted({round(60e6 / u, 2) for _, u in tempos}) or [120.0]
     meters = sorted({f'{n}/{d}' for _, n, d in sigs}) or ['4/4']
     dur = tmap.seconds(last)
-    return f'{path}\t{dur:7.1f}s\ttempos={len(tempos)} {bpms[:6]}\tmeters={meters}\tfirst={tmap.seconds(first):.2f}s'
+    first = tmap.seconds(min(onsets, default=0))
+    return (f'{path}\t{dur:7.1f}s\ttempos={len(tempos)} {bpms[:6]}\tmeters={meters}\tfirst={first:.2f}s'
+            f'\tgrid={grid_share(path):.2f}')
 
 
 def main(args):

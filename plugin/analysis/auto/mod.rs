@@ -9,7 +9,8 @@
 //!    also run near 2/3 and 3/2 of that tempo: the sequence on more onset
 //!    strength wins (duple/triple level check);
 //! 4. a beat phase check: beats move by half a period when the positions between
-//!    them carry more onset energy in the full band and the kick/bass band together;
+//!    them carry more onset energy in the upper spectrum and the kick/bass band
+//!    together;
 //! 5. meter and bar phase from beat-synchronous bass accents and chord changes;
 //! 6. BS.1770 loudness quantised to levels 1..=5 relative to the song.
 //!
@@ -155,7 +156,8 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
     let frames = level::best_level(&score, &estimate.local_period, &estimate.tempogram, params.tightness);
     let low = normalised_novelty(&features.low_onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
     let phase_radius = ((estimate.period / 16.0).round() as usize).max(1);
-    let frames = if phase::prefers_half_shift(&novelty, &low, &frames, phase_radius) {
+    let bright = normalised_novelty(&features.bright_onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
+    let frames = if phase::prefers_half_shift(&novelty, &bright, &low, &frames, phase_radius) {
         phase::shift_half(&frames, novelty.len())
     } else {
         frames

@@ -1,15 +1,18 @@
 //! Beat phase check: a tracker that follows the loudest onsets can lock onto the
-//! off-beat when the snare and cymbals sit between the beats (a double-time
-//! backbeat). The kick drum and the bass mostly play on the beat (Goto 2001;
+//! off-beat, where a loud snare or cymbal sits between the beats (a double-time
+//! backbeat) or where the bass or a syncopated kick does. The kick and the bass
+//! mostly play on the beat, and so does the snare of a rock backbeat (Goto 2001;
 //! Klapuri et al. 2006), so the tracked beats and the positions halfway between
-//! them are compared in the full band and in the low band, each as a log ratio
-//! of onset energy, with equal weight: the beats move by half a period when the
-//! sum says the in-between positions carry the beat.
+//! them are compared as log ratios of onset energy: the upper spectrum (the mean
+//! of the full band's log-frequency flux and the bright, linear-frequency flux
+//! that the snare and cymbals dominate) and the low band weigh the same. The
+//! beats move by half a period when the sum says the in-between positions carry
+//! the beat.
 
 /// Whether the positions halfway between `beats` are the better beats, judged
-/// on the full-band and low-band onset curves (strongest value within `radius`
-/// frames of each position).
-pub fn prefers_half_shift(full: &[f32], low: &[f32], beats: &[usize], radius: usize) -> bool {
+/// on the onset curves of the full band, the bright flux and the low band
+/// (strongest value within `radius` frames of each position).
+pub fn prefers_half_shift(full: &[f32], bright: &[f32], low: &[f32], beats: &[usize], radius: usize) -> bool {
     if beats.len() < 8 {
         return false;
     }
@@ -23,7 +26,7 @@ pub fn prefers_half_shift(full: &[f32], low: &[f32], beats: &[usize], radius: us
         let floor = 1e-3 * (beats.len() - 1) as f64;
         ((on + floor) / (between + floor)).ln()
     };
-    log_ratio(full) + log_ratio(low) < 0.0
+    (log_ratio(full) + log_ratio(bright)) / 2.0 + log_ratio(low) < 0.0
 }
 
 /// The beats moved by half a period: the midpoints of consecutive beats, with
@@ -69,23 +72,36 @@ mod tests {
     }
 
     #[test]
-    fn the_kick_on_the_beat_outweighs_a_louder_off_beat_snare() {
-        // Full band: the snare between the beats is 1.5 times louder than the beat.
-        let (full, beats) = groove(2.0, 3.0);
+    fn the_band_with_the_clearer_beat_decides() {
+        // Upper spectrum: strokes between the beats 1.5 times louder than on them.
+        let (upper, beats) = groove(2.0, 3.0);
         // Low band: the kick is on the tracked positions' midpoints, nothing on them.
         let (low, _) = groove(0.0, 2.0);
-        assert!(prefers_half_shift(&full, &low, &beats, 3));
+        assert!(prefers_half_shift(&upper, &upper, &low, &beats, 3));
         // Low band with the kick on the tracked beats: keep them.
         let (low, _) = groove(2.0, 0.2);
-        assert!(!prefers_half_shift(&full, &low, &beats, 3));
+        assert!(!prefers_half_shift(&upper, &upper, &low, &beats, 3));
+    }
+
+    #[test]
+    fn a_snare_on_the_beat_outweighs_a_syncopated_kick() {
+        // Full band: about even. Bright flux: snare and hi-hat on the tracked beats.
+        let (full, beats) = groove(2.0, 1.8);
+        let (bright, _) = groove(3.0, 0.5);
+        // Low band: the kick mostly between the beats.
+        let (low, _) = groove(1.0, 2.0);
+        assert!(!prefers_half_shift(&full, &bright, &low, &beats, 3));
+        // Tracked on the off-beat instead: the same song seen half a beat late.
+        let late = |(on, off): (f32, f32)| groove(off, on).0;
+        assert!(prefers_half_shift(&late((2.0, 1.8)), &late((3.0, 0.5)), &late((1.0, 2.0)), &beats, 3));
     }
 
     #[test]
     fn a_clear_beat_is_kept_and_short_lists_are_left_alone() {
         let (full, beats) = groove(3.0, 1.0);
         let (low, _) = groove(1.0, 1.2);
-        assert!(!prefers_half_shift(&full, &low, &beats, 3));
-        assert!(!prefers_half_shift(&full, &full, &beats[..5], 3));
+        assert!(!prefers_half_shift(&full, &full, &low, &beats, 3));
+        assert!(!prefers_half_shift(&full, &full, &full, &beats[..5], 3));
     }
 
     #[test]

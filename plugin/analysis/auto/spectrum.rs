@@ -20,6 +20,9 @@ pub struct Features {
     pub bass_onset: Vec<f32>,
     /// The flux of the bands below `phase_bass_hz` (kick drum and bass notes).
     pub low_onset: Vec<f32>,
+    /// The flux with each band weighted by the bins it spans, as a linear-frequency
+    /// flux weighs it: the noise of snare drums and cymbals dominates it.
+    pub bright_onset: Vec<f32>,
     /// Mean square of the K-weighted signal in the frame (BS.1770 weighting).
     pub k_power: Vec<f32>,
     /// Chroma: spectral power folded onto the 12 pitch classes, 12 values per frame.
@@ -59,6 +62,7 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
         onset: Vec::with_capacity(frames),
         bass_onset: Vec::with_capacity(frames),
         low_onset: Vec::with_capacity(frames),
+        bright_onset: Vec::with_capacity(frames),
         k_power: Vec::with_capacity(frames),
         chroma: Vec::with_capacity(frames * 12),
     };
@@ -97,11 +101,12 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
             let slot = out.onset.len() % (lag + 1);
             let previous = (out.onset.len() + 1) % (lag + 1); // the spectrum `lag` frames back
             bands.log_magnitudes(p, &mut history[slot]);
-            let (mut flux, mut bass, mut low) = (0f32, 0f32, 0f32);
+            let (mut flux, mut bass, mut low, mut bright) = (0f32, 0f32, 0f32, 0f32);
             if out.onset.len() >= lag {
                 for (b, (now, before)) in history[slot].iter().zip(&history[previous]).enumerate() {
                     let rise = (now - before).max(0.0);
                     flux += rise;
+                    bright += rise * bands.width[b];
                     if b < bands.bass_count {
                         bass += rise;
                     }
@@ -113,6 +118,7 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
             out.onset.push(flux);
             out.bass_onset.push(bass);
             out.low_onset.push(low);
+            out.bright_onset.push(bright);
             out.k_power.push(p.iter().zip(&k_gain).map(|(p, g)| p * g).sum());
             let mut chroma = [0f32; 12];
             for (p, &class) in p.iter().zip(&pitch_class) {
@@ -159,6 +165,8 @@ struct FilterBank {
     /// Band of each bin (`usize::MAX` = outside the bank).
     band_of_bin: Vec<usize>,
     count: usize,
+    /// Bins in each band.
+    width: Vec<f32>,
     bass_count: usize,
     low_count: usize,
 }
@@ -190,7 +198,9 @@ impl FilterBank {
             }
             *slot = count - 1;
         }
-        Self { band_of_bin, count, bass_count, low_count }
+        let mut width = vec![0f32; count];
+        band_of_bin.iter().filter(|&&b| b != usize::MAX).for_each(|&b| width[b] += 1.0);
+        Self { band_of_bin, count, width, bass_count, low_count }
     }
 
     /// Log-compressed band magnitudes `ln(1 + sqrt(band power))` of one power spectrum.
