@@ -256,4 +256,26 @@ mod tests {
         let ms = f.k_power[50];
         assert!((ms / 0.125 - 1.17).abs() < 0.05, "k power {ms}");
     }
+
+    #[test]
+    fn the_bright_flux_weighs_noise_over_a_bass_note() {
+        // A 60 Hz note (20 ms attack) at 0.5 s, then a white-noise burst (a hi-hat) at 1.5 s.
+        let rate = 44_100;
+        let mut noise = crate::synth::Noise::new(3);
+        let samples: Vec<f32> = (0..rate * 2)
+            .map(|n| {
+                let t = n as f32 / rate as f32;
+                let attack = ((t - 0.5) / 0.02).clamp(0.0, 1.0);
+                let note = if t < 1.0 { 0.5 * attack * (std::f32::consts::TAU * 60.0 * t).sin() } else { 0.0 };
+                let hat = if (1.5..1.55).contains(&t) { 0.3 * noise.next_f32() } else { 0.0 };
+                note + hat
+            })
+            .collect();
+        let f = analyze_frames(&samples, rate, 0.5, &config());
+        let peak = |curve: &[f32], from: usize| curve[from..from + 10].iter().copied().fold(0.0, f32::max);
+        // Bright over full-band flux: small for the note, large for the noise.
+        let note = peak(&f.bright_onset, 48) / peak(&f.onset, 48);
+        let hat = peak(&f.bright_onset, 148) / peak(&f.onset, 148);
+        assert!(hat > 5.0 * note, "note {note}, hat {hat}");
+    }
 }
