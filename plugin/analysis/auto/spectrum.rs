@@ -1,6 +1,7 @@
 //! One pass of short-time Fourier analysis that yields every per-frame feature the
 //! default algorithm needs: the onset-strength (spectral flux) curve, a bass-band
-//! flux for the bar phase, and the K-weighted power for loudness.
+//! flux and a chroma for the bar phase, a low-band and a bright flux for the beat
+//! phase, and the K-weighted power for loudness.
 
 use std::f64::consts::PI;
 
