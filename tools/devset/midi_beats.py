@@ -151,9 +151,8 @@ def beats(path):
 GRID_SHARE = 0.2
 
 
-def grid_share(path):
-    """The share of note onsets in the most common tenth of the 16th note."""
-    division, _, _, onsets, _ = parse(path)
+def grid_share(division, onsets):
+    """The share of `onsets` (ticks) in the most common tenth of the 16th note."""
     counts = [0] * 10
     for tick in onsets:
         counts[int(tick * 40 / division) % 10] += 1
@@ -161,7 +160,8 @@ def grid_share(path):
 
 
 def has_grid(path):
-    return grid_share(path) >= GRID_SHARE
+    division, _, _, onsets, _ = parse(path)
+    return grid_share(division, onsets) >= GRID_SHARE
 
 
 def info(path):
@@ -172,7 +172,7 @@ def info(path):
     dur = tmap.seconds(last)
     first = tmap.seconds(min(onsets, default=0))
     return (f'{path}\t{dur:7.1f}s\ttempos={len(tempos)} {bpms[:6]}\tmeters={meters}\tfirst={first:.2f}s'
-            f'\tgrid={grid_share(path):.2f}')
+            f'\tgrid={grid_share(division, onsets):.2f}')
 
 
 def main(args):
