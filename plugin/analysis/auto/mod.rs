@@ -8,11 +8,13 @@
 //! 3. dynamic-programming beat tracking that follows that local tempo (Ellis 2007),
 //!    also run near 2/3 and 3/2 of that tempo: the sequence on more onset
 //!    strength wins (duple/triple level check);
-//! 4. a beat phase check: beats move by half a period when the positions between
+//! 4. sections that drifted onto the off-beat are moved back onto the grid of
+//!    the longest section (phase slips);
+//! 5. a beat phase check: beats move by half a period when the positions between
 //!    them carry more onset energy in the upper spectrum and the kick/bass band
 //!    together;
-//! 5. meter and bar phase from beat-synchronous bass accents and chord changes;
-//! 6. BS.1770 loudness quantised to levels 1..=5 relative to the song.
+//! 6. meter and bar phase from beat-synchronous bass accents and chord changes;
+//! 7. BS.1770 loudness quantised to levels 1..=5 relative to the song.
 //!
 //! See `docs/analysis.md` for the reasoning and measured accuracy.
 
@@ -21,6 +23,7 @@ mod level;
 mod loudness;
 mod meter;
 mod phase;
+mod slips;
 mod spectrum;
 mod tempo;
 #[cfg(test)]
@@ -154,6 +157,7 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
     let estimate = tempo::estimate(&novelty, &tempo_config);
     let score = smooth(&novelty, estimate.period / 32.0);
     let frames = level::best_level(&score, &estimate.local_period, &estimate.tempogram, params.tightness);
+    let frames = slips::align(&frames, &score);
     let low = normalised_novelty(&features.low_onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
     let phase_radius = ((estimate.period / 16.0).round() as usize).max(1);
     let bright = normalised_novelty(&features.bright_onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
