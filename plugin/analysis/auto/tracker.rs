@@ -73,8 +73,15 @@ fn last_beat(cumulative: &[f32]) -> Option<usize> {
     (0..n).rev().find(|&t| is_max(t) && cumulative[t] >= 0.5 * median)
 }
 
-/// Drops beats at both ends whose smoothed onset strength is below half the RMS
-/// of all beats' strengths (music that starts late or fades out).
+/// Share of the RMS beat strength below which beats at the ends are dropped.
+/// librosa takes half; that drops quiet intros and outros (a pad, a bass line
+/// with no drums) where a listener, and a dancer, still keeps the beat. A tenth
+/// drops only fades and reverb tails.
+const END_STRENGTH: f32 = 0.1;
+
+/// Drops beats at both ends whose smoothed onset strength is below
+/// `END_STRENGTH` of the RMS of all beats' strengths (music that starts late or
+/// fades out).
 fn trim_weak_ends(score: &[f32], beats: Vec<usize>) -> Vec<usize> {
     if beats.len() < 3 {
         return beats;
@@ -93,7 +100,7 @@ fn trim_weak_ends(score: &[f32], beats: Vec<usize>) -> Vec<usize> {
         })
         .collect();
     let rms = (smooth.iter().map(|s| s * s).sum::<f32>() / smooth.len() as f32).sqrt();
-    let threshold = 0.5 * rms;
+    let threshold = END_STRENGTH * rms;
     let first = smooth.iter().position(|&s| s > threshold).unwrap_or(0);
     let last = smooth.iter().rposition(|&s| s > threshold).unwrap_or(beats.len() - 1);
     beats[first..=last.max(first)].to_vec()
