@@ -4,14 +4,17 @@
     apt-get install freedoom fluidsynth fluid-soundfont-gm
     python3 tools/devset/build.py OUT_DIR [WAD ...]
     python3 tools/devset/build.py --held-out OUT_DIR [WAD ...]
+    python3 tools/devset/build.py --soundfont FILE.sf2 [--held-out] OUT_DIR [WAD ...]
 
 Extracts the MIDI music of Freedoom's WAD files (default: the two Debian ones), renders the
 songs listed in SONGS (with --held-out: every other song, see held_out) with fluidsynth at
 44.1 kHz (FluidR3 GM soundfont, its default reverb and chorus), trims the trailing silence
 fluidsynth adds, and writes `X.wav` + `X.beats` (exact beat times from the MIDI tempo map,
-see midi_beats.py) into OUT_DIR. Songs whose notes do not follow their tempo map, or that
-are too short to score, are skipped with the reason. Standard library plus the fluidsynth
-program only. The WAVs are large: keep OUT_DIR out of git.
+see midi_beats.py) into OUT_DIR. --soundfont renders the same songs with other instruments
+(e.g. Debian's timgm6mb-soundfont), to see how much the scores depend on the timbres. Songs
+whose notes do not follow their tempo map, or that are too short to score, are skipped with
+the reason. Standard library plus the fluidsynth program only. The WAVs are large: keep
+OUT_DIR out of git.
 """
 import os
 import struct
@@ -97,6 +100,9 @@ def trim_trailing_silence(path, threshold=1e-4):
 def main(args):
     if not args:
         raise SystemExit(__doc__)
+    soundfont = SOUNDFONT
+    if args[0] == '--soundfont' and len(args) > 2:
+        soundfont, args = args[1], args[2:]
     held = args[0] == '--held-out'
     if held:
         args = args[1:]
@@ -115,7 +121,7 @@ def main(args):
             os.remove(mid)
             print(f'{name}: {reason}, skipped')
             continue
-        subprocess.run(['fluidsynth', '-ni', '-q', '-r', '44100', '-F', wav, SOUNDFONT, mid],
+        subprocess.run(['fluidsynth', '-ni', '-q', '-r', '44100', '-F', wav, soundfont, mid],
                        check=True, stdout=subprocess.DEVNULL)
         trim_trailing_silence(wav)
         with open(os.path.join(out, name + '.beats'), 'w') as f:

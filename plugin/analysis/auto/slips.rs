@@ -21,7 +21,8 @@ const STEADY: f64 = 0.02;
 /// Largest RMS distance of the beats on each side from a straight line, in
 /// beats: the phase must be still there.
 const FLAT: f64 = 0.02;
-/// Smallest slip, in beats, that moves a section.
+/// Smallest slip, in beats, that moves a section (more where the tempos on the
+/// two sides differ).
 const MIN_SLIP: f64 = 0.2;
 /// Least onset strength a moved section must land on, as a share of what its
 /// tracked beats landed on.
@@ -110,7 +111,10 @@ fn find(beats: &[usize]) -> Vec<Slip> {
             }
             let period = 0.5 * (before + after);
             let beats = wrap((beats[i + WINDOW] - beats[i]) as f64 / period);
-            (beats.abs() >= MIN_SLIP).then_some(Slip { start: i, end: i + WINDOW, beats, period })
+            // A change between the two tempos anywhere in the window would explain up to
+            // half the window times their difference: a slip must be larger than that too.
+            let explained = 0.5 * WINDOW as f64 * (before / after).ln().abs();
+            (beats.abs() >= MIN_SLIP + explained).then_some(Slip { start: i, end: i + WINDOW, beats, period })
         })
         .collect();
     candidates.sort_by(|a, b| b.beats.abs().total_cmp(&a.beats.abs()));
@@ -233,6 +237,17 @@ mod tests {
         // 40 frames a beat, then 36: no phase to restore.
         let change: Vec<usize> = (0..150).map(|k| 20 + k * PERIOD - k.saturating_sub(70) * 4).collect();
         assert_eq!(align(&change, &score), change);
+    }
+
+    #[test]
+    fn a_small_tempo_step_is_not_a_slip() {
+        // 40 frames a beat, then 1.9 % slower: within the steady tolerance, and a
+        // window after the step takes a fifth of a beat more than the mean period.
+        let beats: Vec<usize> = (0..150)
+            .map(|k: usize| (20.0 + 40.0 * k.min(60) as f64 + 40.75 * k.saturating_sub(60) as f64).round() as usize)
+            .collect();
+        let score = vec![1.0f32; beats[149] + PERIOD];
+        assert_eq!(align(&beats, &score), beats);
     }
 
     #[test]

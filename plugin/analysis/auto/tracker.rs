@@ -79,9 +79,9 @@ fn last_beat(cumulative: &[f32]) -> Option<usize> {
 /// drops only fades and reverb tails.
 const END_STRENGTH: f32 = 0.1;
 
-/// Drops beats at both ends whose smoothed onset strength is below
-/// `END_STRENGTH` of the RMS of all beats' strengths (music that starts late or
-/// fades out).
+/// Drops beats at both ends whose onset strength, their own or smoothed over
+/// their neighbours, is below `END_STRENGTH` of the RMS of all beats' smoothed
+/// strengths (music that starts late or fades out).
 fn trim_weak_ends(score: &[f32], beats: Vec<usize>) -> Vec<usize> {
     if beats.len() < 3 {
         return beats;
@@ -101,8 +101,11 @@ fn trim_weak_ends(score: &[f32], beats: Vec<usize>) -> Vec<usize> {
         .collect();
     let rms = (smooth.iter().map(|s| s * s).sum::<f32>() / smooth.len() as f32).sqrt();
     let threshold = END_STRENGTH * rms;
-    let first = smooth.iter().position(|&s| s > threshold).unwrap_or(0);
-    let last = smooth.iter().rposition(|&s| s > threshold).unwrap_or(beats.len() - 1);
+    // A beat's own strength counts too: smoothing lends a beat in the silence
+    // before or after the music some of its neighbours' strength.
+    let strong = |i: &usize| smooth[*i] > threshold && strengths[*i] > threshold;
+    let first = (0..beats.len()).find(strong).unwrap_or(0);
+    let last = (0..beats.len()).rev().find(strong).unwrap_or(beats.len() - 1);
     beats[first..=last.max(first)].to_vec()
 }
 
@@ -139,6 +142,18 @@ mod tests {
             period.push(if f < 1000 { 50.0 } else { 40.0 });
         }
         assert_eq!(track(&score, &period, 100.0), truth);
+    }
+
+    #[test]
+    fn quiet_ends_keep_their_beats_and_silent_ones_do_not() {
+        // 40 beats: the first 8 at a fifth of the strength (a quiet intro), the
+        // last 4 in silence.
+        let beats: Vec<usize> = (0..40).map(|k| 20 + 50 * k).collect();
+        let mut score = vec![0f32; 2100];
+        for (k, &b) in beats.iter().enumerate().take(36) {
+            score[b] = if k < 8 { 0.2 } else { 1.0 };
+        }
+        assert_eq!(trim_weak_ends(&score, beats.clone()), beats[..36].to_vec());
     }
 
     #[test]
