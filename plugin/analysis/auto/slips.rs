@@ -13,8 +13,7 @@
 /// Most beats a slip may take: the tracker spreads a phase change over many
 /// slightly short or long intervals, which is cheaper than one odd interval.
 const WINDOW: usize = 24;
-/// Beats on each side of a slip over which the tempo must be steady, in two
-/// halves.
+/// Beats on each side of a slip that must lie on a straight line, at one tempo.
 const SETTLE: usize = 16;
 /// Largest relative difference between the periods before and after a slip.
 const STEADY: f64 = 0.02;
