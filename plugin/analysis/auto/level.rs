@@ -16,7 +16,7 @@ use super::tracker;
 const RATIOS: [f64; 2] = [2.0 / 3.0, 1.5];
 /// Local periods allowed around each alternative's period: ±6 %, so the path
 /// cannot slide to a 4/3 or 3/4 neighbour.
-const SPREAD: f64 = 1.06;
+pub(super) const SPREAD: f64 = 1.06;
 /// How much more onset strength an alternative must land on than the tracked
 /// beats.
 const MARGIN: f32 = 1.1;
@@ -47,7 +47,7 @@ pub fn best_level(score: &[f32], local_period: &[f32], tempogram: &Tempogram, ti
 
 /// The median beat period over spans of 8 beats, in frames (the tempo most of
 /// the song has when it changes).
-fn median_period(frames: &[usize]) -> Option<f64> {
+pub(super) fn median_period(frames: &[usize]) -> Option<f64> {
     let span = 8.min(frames.len().checked_sub(1)?);
     if span == 0 {
         return None;

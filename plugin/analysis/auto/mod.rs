@@ -7,7 +7,9 @@
 //!    and a Viterbi path through it for the local tempo;
 //! 3. dynamic-programming beat tracking that follows that local tempo (Ellis 2007),
 //!    also run near 2/3 and 3/2 of that tempo: the sequence on more onset
-//!    strength wins (duple/triple level check);
+//!    strength wins (duple/triple level check); sections that follow a pulse
+//!    4/3, 3/2, 2/3 or 3/4 as fast as the song's main tempo are tracked again at
+//!    that tempo unless they land on clearly more onset strength per second;
 //! 4. sections that drifted onto the off-beat are moved back onto the grid of
 //!    the longest section (phase slips);
 //! 5. a beat phase check: beats move by half a period when the positions between
@@ -23,6 +25,7 @@ mod level;
 mod loudness;
 mod meter;
 mod phase;
+mod sections;
 mod slips;
 mod spectrum;
 mod tempo;
@@ -157,6 +160,7 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
     let estimate = tempo::estimate(&novelty, &tempo_config);
     let score = smooth(&novelty, estimate.period / 32.0);
     let frames = level::best_level(&score, &estimate.local_period, &estimate.tempogram, params.tightness);
+    let frames = sections::at_main_tempo(&score, frames, &estimate.tempogram, params.tightness);
     let frames = slips::align(&frames, &score);
     let low = normalised_novelty(&features.low_onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
     let phase_radius = ((estimate.period / 16.0).round() as usize).max(1);
