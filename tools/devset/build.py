@@ -4,7 +4,7 @@
     apt-get install freedoom fluidsynth fluid-soundfont-gm
     python3 tools/devset/build.py OUT_DIR [WAD ...]
     python3 tools/devset/build.py --held-out OUT_DIR [WAD ...]
-    python3 tools/devset/build.py --soundfont FILE.sf2 [--held-out] OUT_DIR [WAD ...]
+    python3 tools/devset/build.py [--held-out] [--soundfont FILE.sf2] OUT_DIR [WAD ...]
 
 Extracts the MIDI music of Freedoom's WAD files (default: the two Debian ones), renders the
 songs listed in SONGS (with --held-out: every other song, see held_out) with fluidsynth at
@@ -98,15 +98,21 @@ def trim_trailing_silence(path, threshold=1e-4):
 
 
 def main(args):
-    if not args:
+    soundfont, held, rest = SOUNDFONT, False, []
+    args = list(args)
+    while args:
+        arg = args.pop(0)
+        if arg == '--held-out':
+            held = True
+        elif arg == '--soundfont' and args:
+            soundfont = args.pop(0)
+        else:
+            rest.append(arg)
+    if not rest:
         raise SystemExit(__doc__)
-    soundfont = SOUNDFONT
-    if args[0] == '--soundfont' and len(args) > 2:
-        soundfont, args = args[1], args[2:]
-    held = args[0] == '--held-out'
-    if held:
-        args = args[1:]
-    out, wads = args[0], args[1:] or DEFAULT_WADS
+    if not os.path.isfile(soundfont):
+        raise SystemExit(f'{soundfont}: no such soundfont')
+    out, wads = rest[0], rest[1:] or DEFAULT_WADS
     os.makedirs(out, exist_ok=True)
     midis = dict(song for wad in wads for song in wad_songs(wad))
     for name in held_out(midis) if held else SONGS:

@@ -16,7 +16,7 @@ use super::tracker;
 const RATIOS: [f64; 2] = [2.0 / 3.0, 1.5];
 /// Local periods allowed around each alternative's period: ±6 %, so the path
 /// cannot slide to a 4/3 or 3/4 neighbour.
-pub(super) const SPREAD: f64 = 1.06;
+const SPREAD: f64 = 1.06;
 /// How much more onset strength an alternative must land on than the tracked
 /// beats.
 const MARGIN: f32 = 1.1;
@@ -35,7 +35,7 @@ pub fn best_level(score: &[f32], local_period: &[f32], tempogram: &Tempogram, ti
         if p / SPREAD < shortest as f64 || p * SPREAD > longest as f64 {
             continue;
         }
-        let frames = tracker::track(score, &tempogram.local_period_within(p / SPREAD, p * SPREAD), tightness);
+        let frames = track_near(score, tempogram, p, tightness);
         let s = strength(&frames);
         if s > best_strength {
             best_strength = s;
@@ -43,6 +43,12 @@ pub fn best_level(score: &[f32], local_period: &[f32], tempogram: &Tempogram, ti
         }
     }
     best
+}
+
+/// The beats of `score` tracked along a tempo path held within `SPREAD` of
+/// `period` (frames).
+pub(super) fn track_near(score: &[f32], tempogram: &Tempogram, period: f64, tightness: f32) -> Vec<usize> {
+    tracker::track(score, &tempogram.local_period_within(period / SPREAD, period * SPREAD), tightness)
 }
 
 /// The median beat period over spans of 8 beats, in frames (the tempo most of

@@ -7,9 +7,8 @@
 //! real change of tempo does (E3M9's step from 92 to 120 BPM, 1.85 times), a
 //! passing pulse does not.
 
-use super::level::{SPREAD, median_period};
+use super::level::{median_period, track_near};
 use super::tempo::Tempogram;
-use super::tracker;
 
 /// Smallest and largest ratio of a section's period to the main period, either
 /// way, for it to count as a neighbouring tempo (octaves are the level
@@ -53,7 +52,7 @@ pub fn at_main_tempo(score: &[f32], tracked: Vec<usize>, tempogram: &Tempogram, 
     if spans.is_empty() {
         return tracked;
     }
-    let main = tracker::track(score, &tempogram.local_period_within(period / SPREAD, period * SPREAD), tightness);
+    let main = track_near(score, tempogram, period, tightness);
     let mut out = tracked;
     for (from, to) in spans {
         let per_second = |beats: &[usize]| {
