@@ -15,6 +15,11 @@
 const WINDOW: usize = 24;
 /// Beats on each side of a slip that must lie on a straight line, at one tempo.
 const SETTLE: usize = 16;
+/// Fewer beats that do after a slip where that span reaches the song's last
+/// beat: a section that drifted off just before the end has no `SETTLE` beats
+/// after it. Not before a slip: the tracker's first beats are its least
+/// settled, and a short span there passed the line test beside a stray beat.
+const END_SETTLE: usize = 8;
 /// Largest relative difference between the periods before and after a slip.
 const STEADY: f64 = 0.02;
 /// Largest RMS distance of the beats on each side from a straight line, in
@@ -99,12 +104,14 @@ struct Slip {
 /// that tempo gives; the largest first where windows overlap.
 fn find(beats: &[usize]) -> Vec<Slip> {
     let n = beats.len();
-    if n < 2 * SETTLE + WINDOW + 1 {
+    if n < SETTLE + WINDOW + END_SETTLE + 1 {
         return Vec::new();
     }
-    let mut candidates: Vec<Slip> = (SETTLE..n - WINDOW - SETTLE)
+    let mut candidates: Vec<Slip> = (SETTLE..n - WINDOW - END_SETTLE)
         .filter_map(|i| {
-            let (before, after) = (line(&beats[i - SETTLE..=i])?, line(&beats[i + WINDOW..=i + WINDOW + SETTLE])?);
+            // Where the song ends sooner, the span reaching its last beat.
+            let last = (i + WINDOW + SETTLE).min(n - 1);
+            let (before, after) = (line(&beats[i - SETTLE..=i])?, line(&beats[i + WINDOW..=last])?);
             if (before / after - 1.0).abs() > STEADY {
                 return None;
             }
@@ -215,6 +222,17 @@ mod tests {
         let aligned = align(&beats, &score);
         let grid: Vec<usize> = (0..200).map(|k| 20 + k * PERIOD).collect();
         assert_eq!(aligned, grid);
+    }
+
+    #[test]
+    fn a_section_that_drifts_off_just_before_the_end_moves_back() {
+        // On the off-beat for the last 12 beats: fewer than SETTLE after the slip.
+        let score = groove(200, 1.0, 2.0);
+        let beats = tracked(200, 188, usize::MAX / 2);
+        let aligned = align(&beats, &score);
+        assert_eq!(aligned.len(), 200);
+        // The beats of the slip are an even fill, within a frame of the grid.
+        assert!(aligned.iter().enumerate().all(|(k, &b)| b.abs_diff(20 + k * PERIOD) <= 1), "{aligned:?}");
     }
 
     #[test]
