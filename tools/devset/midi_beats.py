@@ -3,6 +3,7 @@
 
     python3 midi_beats.py song.mid            > song.beats   # one beat per line: seconds TAB beat-in-bar
     python3 midi_beats.py --info song.mid ...                  # tempo/meter/grid summary per file
+    python3 midi_beats.py --snare song.mid ...                 # where the snare falls against the beat
 
 Standard library only. The beat is the quarter note, except in compound meters
 (6/8, 9/8, 12/8 and their /16 forms) where it is the dotted note that groups three
@@ -30,7 +31,8 @@ def read_vlq(data, pos):
 
 
 def parse(path):
-    """Returns (ticks_per_quarter, tempo events, time signatures, note-on ticks, last note-off tick)."""
+    """Returns (ticks_per_quarter, tempo events, time signatures, note-on ticks, last note-off tick,
+    snare hits as (tick, velocity))."""
     data = open(path, 'rb').read()
     if data[:4] != b'MThd':
         raise SystemExit(f'{path}: not a standard MIDI file')
@@ -39,7 +41,7 @@ def parse(path):
     if division & 0x8000:
         raise SystemExit(f'{path}: SMPTE time division is not supported')
     tempos, sigs = [], []
-    onsets, last_off = [], 0
+    onsets, last_off, snares = [], 0, []
     pos = 8 + hlen
     for _ in range(ntracks):
         if data[pos:pos + 4] != b'MTrk':
@@ -76,6 +78,8 @@ def parse(path):
             p += size
             if kind == 0x90 and v > 0:
                 onsets.append(tick)
+                if status & 0x0F == 9 and a in SNARE_NOTES:
+                    snares.append((tick, v))
             if kind == 0x80 or (kind == 0x90 and v == 0):
                 last_off = max(last_off, tick)
         pos = end
@@ -83,7 +87,7 @@ def parse(path):
     # (what a sequencer playing the tracks in order does).
     tempos.sort(key=lambda e: e[0])
     sigs.sort(key=lambda e: e[0])
-    return division, tempos, sigs, onsets, last_off
+    return division, tempos, sigs, onsets, last_off, snares
 
 
 class TempoMap:
@@ -126,7 +130,7 @@ def beat_unit(division, num, den):
 
 
 def beats(path):
-    division, tempos, sigs, onsets, last = parse(path)
+    division, tempos, sigs, onsets, last, _ = parse(path)
     first = min(onsets, default=0)
     tmap = TempoMap(division, tempos)
     out = []
@@ -145,6 +149,9 @@ def beats(path):
     return [(tmap.seconds(t), k) for t, k in out if t >= first_bar], tmap, sigs, first, last
 
 
+# General MIDI drum channel (10, counted from 1) notes of the snare: acoustic and electric.
+SNARE_NOTES = (38, 40)
+
 # On a grid, the most common tenth of the 16th note holds at least twice the share of
 # onsets that uniform positions would give it. Measured on Freedoom: 0.34 and more for
 # the sequenced songs, 0.10-0.11 for the converted ones.
@@ -160,12 +167,12 @@ def grid_share(division, onsets):
 
 
 def has_grid(path):
-    division, _, _, onsets, _ = parse(path)
+    division, _, _, onsets, _, _ = parse(path)
     return grid_share(division, onsets) >= GRID_SHARE
 
 
 def info(path):
-    division, tempos, sigs, onsets, last = parse(path)
+    division, tempos, sigs, onsets, last, _ = parse(path)
     tmap = TempoMap(division, tempos)
     bpms = sorted({round(60e6 / u, 2) for _, u in tempos}) or [120.0]
     meters = sorted({f'{n}/{d}' for _, n, d in sigs}) or ['4/4']
@@ -175,10 +182,36 @@ def info(path):
             f'\tgrid={grid_share(division, onsets):.2f}')
 
 
+def snare(path):
+    """Where the snare falls against the notated quarter notes, counted in groups of four:
+    the share of its velocity on beats 2 and 4 (a backbeat at the notated level), on beat 3
+    (a backbeat at the half-note level) and on the eighths between the beats (a backbeat at
+    the eighth-note level). Hits more than a tenth of a 16th off the 16th grid are left out."""
+    division, _, _, _, _, hits = parse(path)
+    share = {'2&4': 0, '3': 0, 'ands': 0}
+    total = 0
+    for tick, velocity in hits:
+        sixteenths = tick * 4 / division
+        if abs(sixteenths - round(sixteenths)) > 0.25:
+            continue
+        position = round(sixteenths) % 16
+        total += velocity
+        if position in (4, 12):
+            share['2&4'] += velocity
+        elif position == 8:
+            share['3'] += velocity
+        elif position % 4 == 2:
+            share['ands'] += velocity
+    if total == 0:
+        return f'{path}\tno snare'
+    return f'{path}\t' + '\t'.join(f'{k}={v / total:.2f}' for k, v in share.items())
+
+
 def main(args):
-    if args and args[0] == '--info':
+    if args and args[0] in ('--info', '--snare'):
+        report = info if args[0] == '--info' else snare
         for path in args[1:]:
-            print(info(path))
+            print(report(path))
         return
     if len(args) != 1:
         raise SystemExit(__doc__)
