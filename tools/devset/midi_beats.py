@@ -186,7 +186,7 @@ def snare(path):
     """Where the snare falls against the notated quarter notes, counted in groups of four:
     the share of its velocity on beats 2 and 4 (a backbeat at the notated level), on beat 3
     (a backbeat at the half-note level) and on the eighths between the beats (a backbeat at
-    the eighth-note level). Hits more than a tenth of a 16th off the 16th grid are left out."""
+    the eighth-note level). Hits more than a quarter of a 16th off the grid are left out."""
     division, _, _, _, _, hits = parse(path)
     share = {'2&4': 0, '3': 0, 'ands': 0}
     total = 0
