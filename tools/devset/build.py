@@ -5,6 +5,7 @@
     python3 tools/devset/build.py OUT_DIR [WAD ...]
     python3 tools/devset/build.py --held-out OUT_DIR [WAD ...]
     python3 tools/devset/build.py [--held-out] [--soundfont FILE.sf2] OUT_DIR [WAD ...]
+    python3 tools/devset/build.py [--soundfont FILE.sf2] OUT_DIR FILE.mid|FOLDER ...
 
 Extracts the MIDI music of Freedoom's WAD files (default: the two Debian ones), renders the
 songs listed in SONGS (with --held-out: every other song, see held_out) with fluidsynth at
@@ -13,7 +14,9 @@ fluidsynth adds, and writes `X.wav` + `X.beats` (exact beat times from the MIDI 
 see midi_beats.py) into OUT_DIR. --soundfont renders the same songs with other instruments
 (e.g. Debian's timgm6mb-soundfont), to see how much the scores depend on the timbres. Songs
 whose notes do not follow their tempo map, or that are too short to score, are skipped with
-the reason. Standard library plus the fluidsynth program only. The WAVs are large: keep
+the reason. Given MIDI files or folders of them instead of WADs (e.g. Debian's
+planetblupi-music-midi and openttd-openmsx, music no constant was chosen on), it renders
+every one of them. Standard library plus the fluidsynth program only. The WAVs are large: keep
 OUT_DIR out of git.
 """
 import os
@@ -56,6 +59,15 @@ def wad_songs(path):
         blob = data[pos:pos + size]
         if name.startswith('D_') and blob[:4] == b'MThd':
             yield f'{stem}_{name}', blob
+
+
+def midi_files(paths):
+    """(name, MIDI bytes) of each .mid file given or inside a folder given, named by its stem."""
+    for path in paths:
+        files = sorted(os.path.join(path, f) for f in os.listdir(path)) if os.path.isdir(path) else [path]
+        for file in files:
+            if file.lower().endswith(('.mid', '.midi')):
+                yield os.path.splitext(os.path.basename(file))[0], open(file, 'rb').read()
 
 
 def held_out(midis):
@@ -112,10 +124,15 @@ def main(args):
         raise SystemExit(__doc__)
     if not os.path.isfile(soundfont):
         raise SystemExit(f'{soundfont}: no such soundfont')
-    out, wads = rest[0], rest[1:] or DEFAULT_WADS
+    out, inputs = rest[0], rest[1:] or DEFAULT_WADS
     os.makedirs(out, exist_ok=True)
-    midis = dict(song for wad in wads for song in wad_songs(wad))
-    for name in held_out(midis) if held else SONGS:
+    if all(path.lower().endswith('.wad') for path in inputs):
+        midis = dict(song for wad in inputs for song in wad_songs(wad))
+        names = held_out(midis) if held else SONGS
+    else:
+        midis = dict(midi_files(inputs))
+        names = sorted(midis)
+    for name in names:
         if name not in midis:
             print(f'{name}: not in the WADs, skipped')
             continue
