@@ -12,9 +12,10 @@
 //!    that tempo unless they land on clearly more onset strength per second;
 //! 4. sections that drifted onto the off-beat are moved back onto the grid of
 //!    the longest section (phase slips);
-//! 5. a beat phase check: beats move by half a period when the positions between
-//!    them carry more onset energy in the upper spectrum and the kick/bass band
-//!    together;
+//! 5. a beat phase check: in swung music, beats on the swung off-beat move on by
+//!    a third of a period; otherwise beats move by half a period when the
+//!    positions between them carry more onset energy in the upper spectrum and
+//!    the kick/bass band together;
 //! 6. meter and bar phase from beat-synchronous bass accents and chord changes;
 //! 7. BS.1770 loudness quantised to levels 1..=5 relative to the song.
 //!
@@ -165,10 +166,9 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
     let low = normalised_novelty(&features.low_onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
     let phase_radius = ((estimate.period / 16.0).round() as usize).max(1);
     let bright = normalised_novelty(&features.bright_onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
-    let frames = if phase::prefers_half_shift(&novelty, &bright, &low, &frames, phase_radius) {
-        phase::shift_half(&frames, novelty.len())
-    } else {
-        frames
+    let frames = match phase::best_shift(&novelty, &bright, &low, &frames, phase_radius) {
+        Some(fraction) => phase::shift(&frames, fraction, novelty.len()),
+        None => frames,
     };
     if frames.len() < 2 {
         return Err(AnalysisError::NoBeats);

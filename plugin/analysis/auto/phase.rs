@@ -8,40 +8,80 @@
 //! that the snare and cymbals dominate) and the low band weigh the same. The
 //! beats move by half a period when the sum says the in-between positions carry
 //! the beat.
+//!
+//! Swing is checked first. A swung off-beat falls two thirds of the way to the
+//! next beat (a dotted one three quarters), and nothing falls a third of the
+//! way, so where the positions a third or two thirds of the way carry clearly
+//! more onset energy than those halfway, the music swings; and where the energy
+//! is a third of the way, the tracked beats sit on the swung off-beats, whose
+//! next beat is a third of a period later. Which onset is louder does not
+//! decide it (swung off-beats are often as loud as the beats): the long-short
+//! order of the intervals does.
 
-/// Whether the positions halfway between `beats` are the better beats, judged
-/// on the onset curves of the full band, the bright flux and the low band
-/// (strongest value within `radius` frames of each position).
-pub fn prefers_half_shift(full: &[f32], bright: &[f32], low: &[f32], beats: &[usize], radius: usize) -> bool {
+/// How much more the sum of log ratios must favour a third-of-a-beat
+/// subdivision over the halfway one for the music to count as swung. Measured:
+/// 1.3 to 8.6 in swung songs, at most 0.5 in straight ones (docs/analysis.md).
+const SWING_MARGIN: f64 = 1.0;
+/// Largest sum of log ratios (beats over swung off-beats) at which the swung
+/// off-beats count as played: about e^-2.5 (8 %) of the beats' energy in each
+/// term. Measured: at most 1.3 in the swung songs, 2.2 to 3 in a shuffle whose
+/// off-beats are twice as loud as the beats; clicks with nothing between them
+/// sit near 17, where the ratios are only noise over the floor.
+const SWUNG_OFF_BEAT: f64 = 5.0;
+
+/// The fraction of a period by which `beats` should move, judged on the onset
+/// curves of the full band, the bright flux and the low band (strongest value
+/// within `radius` frames of each position): a third when the music swings and
+/// the beats sit on its off-beats, a half when the positions halfway between
+/// the beats carry the beat, none otherwise.
+pub fn best_shift(full: &[f32], bright: &[f32], low: &[f32], beats: &[usize], radius: usize) -> Option<f64> {
     if beats.len() < 8 {
-        return false;
+        return None;
     }
-    let log_ratio = |curve: &[f32]| {
-        let (mut on, mut between) = (0f64, 0f64);
-        for w in beats.windows(2) {
-            on += f64::from(peak_near(curve, w[0], radius));
-            between += f64::from(peak_near(curve, (w[0] + w[1]) / 2, radius));
-        }
-        // A small floor keeps a silent band from deciding alone.
-        let floor = 1e-3 * (beats.len() - 1) as f64;
-        ((on + floor) / (between + floor)).ln()
+    // Positive where the tracked beats carry more onset energy than the positions
+    // `fraction` of the way to the next beat.
+    let evidence = |fraction: f64| {
+        let log_ratio = |curve: &[f32]| log_ratio(curve, beats, radius, fraction);
+        (log_ratio(full) + log_ratio(bright)) / 2.0 + log_ratio(low)
     };
-    (log_ratio(full) + log_ratio(bright)) / 2.0 + log_ratio(low) < 0.0
+    let half = evidence(0.5);
+    let (third, two_thirds) = (evidence(1.0 / 3.0), evidence(2.0 / 3.0));
+    let swung = third.min(two_thirds);
+    if swung < half - SWING_MARGIN && swung < SWUNG_OFF_BEAT {
+        return (third < two_thirds).then_some(1.0 / 3.0);
+    }
+    (half < 0.0).then_some(0.5)
 }
 
-/// The beats moved by half a period: the midpoints of consecutive beats, with
-/// one more half an interval before the first and after the last beat when
-/// they fall inside `0..frames`.
-pub fn shift_half(beats: &[usize], frames: usize) -> Vec<usize> {
+/// ln(onset energy at `beats` / at the positions `fraction` of the way to the next beat).
+fn log_ratio(curve: &[f32], beats: &[usize], radius: usize, fraction: f64) -> f64 {
+    let (mut on, mut between) = (0f64, 0f64);
+    for w in beats.windows(2) {
+        on += f64::from(peak_near(curve, w[0], radius));
+        between += f64::from(peak_near(curve, along(w[0], w[1], fraction), radius));
+    }
+    // A small floor keeps a silent band from deciding alone.
+    let floor = 1e-3 * (beats.len() - 1) as f64;
+    ((on + floor) / (between + floor)).ln()
+}
+
+/// The frame `fraction` of the way from beat `a` to beat `b`.
+fn along(a: usize, b: usize, fraction: f64) -> usize {
+    a + ((b - a) as f64 * fraction) as usize
+}
+
+/// The beats moved by `fraction` of their interval, with one more beat before
+/// the first and after the last when they fall inside `0..frames`.
+pub fn shift(beats: &[usize], fraction: f64, frames: usize) -> Vec<usize> {
     let mut out = Vec::with_capacity(beats.len() + 1);
-    if let [a, b, ..] = beats
-        && let Some(before) = a.checked_sub((b - a) / 2)
+    if let [a, b, ..] = *beats
+        && let Some(before) = along(a, b, fraction).checked_sub(b - a)
     {
         out.push(before);
     }
-    out.extend(beats.windows(2).map(|w| (w[0] + w[1]) / 2));
-    if let [.., a, b] = beats {
-        let after = b + (b - a) / 2;
+    out.extend(beats.windows(2).map(|w| along(w[0], w[1], fraction)));
+    if let [.., a, b] = *beats {
+        let after = along(a, b, fraction) + (b - a);
         if after < frames {
             out.push(after);
         }
@@ -77,10 +117,10 @@ mod tests {
         let (upper, beats) = groove(2.0, 3.0);
         // Low band: the kick is on the tracked positions' midpoints, nothing on them.
         let (low, _) = groove(0.0, 2.0);
-        assert!(prefers_half_shift(&upper, &upper, &low, &beats, 3));
+        assert_eq!(best_shift(&upper, &upper, &low, &beats, 3), Some(0.5));
         // Low band with the kick on the tracked beats: keep them.
         let (low, _) = groove(2.0, 0.2);
-        assert!(!prefers_half_shift(&upper, &upper, &low, &beats, 3));
+        assert_eq!(best_shift(&upper, &upper, &low, &beats, 3), None);
     }
 
     #[test]
@@ -90,25 +130,57 @@ mod tests {
         let (bright, _) = groove(3.0, 0.5);
         // Low band: the kick mostly between the beats.
         let (low, _) = groove(1.0, 2.0);
-        assert!(!prefers_half_shift(&full, &bright, &low, &beats, 3));
+        assert_eq!(best_shift(&full, &bright, &low, &beats, 3), None);
         // Tracked on the off-beat instead: the same song seen half a beat late.
         let late = |(on, off): (f32, f32)| groove(off, on).0;
-        assert!(prefers_half_shift(&late((2.0, 1.8)), &late((3.0, 0.5)), &late((1.0, 2.0)), &beats, 3));
+        assert_eq!(best_shift(&late((2.0, 1.8)), &late((3.0, 0.5)), &late((1.0, 2.0)), &beats, 3), Some(0.5));
     }
 
     #[test]
     fn a_clear_beat_is_kept_and_short_lists_are_left_alone() {
         let (full, beats) = groove(3.0, 1.0);
         let (low, _) = groove(1.0, 1.2);
-        assert!(!prefers_half_shift(&full, &full, &low, &beats, 3));
-        assert!(!prefers_half_shift(&full, &full, &full, &beats[..5], 3));
+        assert_eq!(best_shift(&full, &full, &low, &beats, 3), None);
+        assert_eq!(best_shift(&full, &full, &full, &beats[..5], 3), None);
+    }
+
+    /// Beats every 60 frames from frame 30, and a swung groove: strokes of
+    /// `beat` on the beats and of `swung` two thirds of the way to the next,
+    /// seen from beats tracked `offset` frames late.
+    fn swung(beat: f32, swung: f32, offset: usize) -> (Vec<f32>, Vec<usize>) {
+        let mut curve = vec![0f32; 2400];
+        let beats: Vec<usize> = (30 + offset..2300).step_by(60).collect();
+        for b in (30..2300).step_by(60) {
+            curve[b] = beat;
+            curve[b + 40] = swung;
+        }
+        (curve, beats)
+    }
+
+    #[test]
+    fn beats_on_the_swung_off_beat_move_on_by_a_third() {
+        // The swung off-beats as loud as the beats, or louder: the order of the
+        // long and the short interval decides, not the loudness.
+        for loudness in [1.0, 1.5] {
+            let (curve, beats) = swung(1.0, loudness, 40);
+            assert_eq!(best_shift(&curve, &curve, &curve, &beats, 3), Some(1.0 / 3.0));
+            let moved = shift(&beats, 1.0 / 3.0, curve.len());
+            assert!(moved.iter().all(|&b| (b - 30) % 60 == 0), "{moved:?}");
+        }
+    }
+
+    #[test]
+    fn beats_on_a_swung_beat_stay() {
+        let (curve, beats) = swung(1.0, 1.5, 0);
+        assert_eq!(best_shift(&curve, &curve, &curve, &beats, 3), None);
     }
 
     #[test]
     fn shifting_takes_the_midpoints_and_one_more_beat_at_each_end() {
-        assert_eq!(shift_half(&[10, 20, 30, 40], 100), vec![5, 15, 25, 35, 45]);
-        assert_eq!(shift_half(&[4, 20, 36], 100), vec![12, 28, 44]);
-        assert_eq!(shift_half(&[10, 20, 30, 40], 44), vec![5, 15, 25, 35]);
-        assert!(shift_half(&[10], 100).is_empty());
+        assert_eq!(shift(&[10, 20, 30, 40], 0.5, 100), vec![5, 15, 25, 35, 45]);
+        assert_eq!(shift(&[4, 20, 36], 0.5, 100), vec![12, 28, 44]);
+        assert_eq!(shift(&[10, 20, 30, 40], 0.5, 44), vec![5, 15, 25, 35]);
+        assert!(shift(&[10], 0.5, 100).is_empty());
+        assert_eq!(shift(&[30, 60, 90], 1.0 / 3.0, 100), vec![10, 40, 70]);
     }
 }

@@ -232,6 +232,28 @@ fn a_double_time_backbeat_is_tracked_on_the_kick() {
 }
 
 #[test]
+fn a_shuffle_with_loud_off_beats_is_tracked_on_the_beat() {
+    // 110 BPM for 40 s: a soft kick on every beat and a snare on 2 and 4; a hi-hat and a
+    // bass note twice as loud on the swung off-beat, two thirds of the way to the next
+    // beat. The tracker takes the louder off-beats; the swing check moves it on.
+    let rate = 22_050;
+    let period = 60.0 / 110.0;
+    let mut mix = crate::synth::Mix::new(40.0, rate, 11);
+    let beats: Vec<f64> = (0..69).map(|i| 0.5 + f64::from(i) * period).collect();
+    for (i, &t) in beats.iter().enumerate() {
+        mix.kick(t, 0.4);
+        if i % 2 == 1 {
+            mix.snare(t, 0.4);
+        }
+        mix.hat(t + 2.0 * period / 3.0, 0.9);
+        mix.bass(t + 2.0 * period / 3.0, period / 3.0, 55.0, 0.9);
+    }
+    let map = analyze(&Audio::new(mix.samples, rate), &AutoParams::default()).unwrap();
+    let scores = score_beats(&beats, &beat_times(&map));
+    assert!(scores.f_measure >= 0.95, "{scores:?}");
+}
+
+#[test]
 fn a_three_three_two_kick_pattern_keeps_the_beat() {
     // 150 BPM, 4/4, for 40 s: loud kicks on eighths 1, 4 and 7 of each bar (3+3+2), a soft
     // snare on beats 2 and 4, hi-hats on every eighth. The kicks make a 100 BPM dotted
