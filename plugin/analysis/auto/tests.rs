@@ -214,21 +214,35 @@ fn beat_numbers_follow_the_bar_positions_across_a_jump() {
     assert_eq!(numbers, vec![2, 3, 4, 5, 6, 8, 9]);
 }
 
+/// A silent 40 s mix at 22.05 kHz to play a groove into, its beat times every
+/// `60 / bpm` seconds from 0.5 s, and that period.
+fn groove(bpm: f64, seed: u64) -> (crate::synth::Mix, Vec<f64>, f64) {
+    let period = 60.0 / bpm;
+    let beats = (0..).map(|i| 0.5 + f64::from(i) * period).take_while(|&t| t < 39.0).collect();
+    (crate::synth::Mix::new(40.0, 22_050, seed), beats, period)
+}
+
+/// The default analysis of a synthesised groove.
+fn analyze_mix(mix: crate::synth::Mix) -> BeatMap {
+    analyze(&Audio::new(mix.samples, mix.sample_rate), &AutoParams::default()).unwrap()
+}
+
+/// Asserts that `map` finds the `truth` beats, F ≥ 0.95 (±70 ms).
+fn assert_tracks(map: &BeatMap, truth: &[f64]) {
+    let scores = score_beats(truth, &beat_times(map));
+    assert!(scores.f_measure >= 0.95, "{scores:?}");
+}
+
 #[test]
 fn a_double_time_backbeat_is_tracked_on_the_kick() {
     // 105 BPM for 40 s: kick on every beat, a louder snare and hi-hat halfway between.
-    let rate = 22_050;
-    let period = 60.0 / 105.0;
-    let mut mix = crate::synth::Mix::new(40.0, rate, 7);
-    let kicks: Vec<f64> = (0..68).map(|i| 0.5 + f64::from(i) * period).collect();
+    let (mut mix, kicks, period) = groove(105.0, 7);
     for &t in &kicks {
         mix.kick(t, 0.5);
         mix.snare(t + period / 2.0, 0.9);
         mix.hat(t + period / 2.0, 0.6);
     }
-    let map = analyze(&Audio::new(mix.samples, rate), &AutoParams::default()).unwrap();
-    let scores = score_beats(&kicks, &beat_times(&map));
-    assert!(scores.f_measure >= 0.95, "{scores:?}");
+    assert_tracks(&analyze_mix(mix), &kicks);
 }
 
 #[test]
@@ -236,10 +250,7 @@ fn a_shuffle_with_loud_off_beats_is_tracked_on_the_beat() {
     // 110 BPM for 40 s: a soft kick on every beat and a snare on 2 and 4; a hi-hat and a
     // bass note twice as loud on the swung off-beat, two thirds of the way to the next
     // beat. The tracker takes the louder off-beats; the swing check moves it on.
-    let rate = 22_050;
-    let period = 60.0 / 110.0;
-    let mut mix = crate::synth::Mix::new(40.0, rate, 11);
-    let beats: Vec<f64> = (0..69).map(|i| 0.5 + f64::from(i) * period).collect();
+    let (mut mix, beats, period) = groove(110.0, 11);
     for (i, &t) in beats.iter().enumerate() {
         mix.kick(t, 0.4);
         if i % 2 == 1 {
@@ -248,9 +259,7 @@ fn a_shuffle_with_loud_off_beats_is_tracked_on_the_beat() {
         mix.hat(t + 2.0 * period / 3.0, 0.9);
         mix.bass(t + 2.0 * period / 3.0, period / 3.0, 55.0, 0.9);
     }
-    let map = analyze(&Audio::new(mix.samples, rate), &AutoParams::default()).unwrap();
-    let scores = score_beats(&beats, &beat_times(&map));
-    assert!(scores.f_measure >= 0.95, "{scores:?}");
+    assert_tracks(&analyze_mix(mix), &beats);
 }
 
 #[test]
@@ -258,28 +267,20 @@ fn a_three_three_two_kick_pattern_keeps_the_beat() {
     // 150 BPM, 4/4, for 40 s: loud kicks on eighths 1, 4 and 7 of each bar (3+3+2), a soft
     // snare on beats 2 and 4, hi-hats on every eighth. The kicks make a 100 BPM dotted
     // pulse: the level check must not trade the beat for it.
-    let rate = 22_050;
-    let beat = 60.0 / 150.0;
-    let mut mix = crate::synth::Mix::new(40.0, rate, 3);
-    let mut beats = Vec::new();
-    for bar in 0..24 {
-        let start = 0.5 + f64::from(bar) * 4.0 * beat;
-        for eighth in 0..8 {
-            let t = start + f64::from(eighth) * beat / 2.0;
+    let (mut mix, beats, beat) = groove(150.0, 3);
+    for (k, &t) in beats.iter().enumerate() {
+        for (half, at) in [t, t + beat / 2.0].into_iter().enumerate() {
+            let eighth = 2 * (k % 4) + half;
             if [0, 3, 6].contains(&eighth) {
-                mix.kick(t, 0.8);
+                mix.kick(at, 0.8);
             }
             if eighth == 2 || eighth == 6 {
-                mix.snare(t, 0.4);
+                mix.snare(at, 0.4);
             }
-            mix.hat(t, 0.3);
-            if eighth % 2 == 0 {
-                beats.push(t);
-            }
+            mix.hat(at, 0.3);
         }
     }
-    let map = analyze(&Audio::new(mix.samples, rate), &AutoParams::default()).unwrap();
+    let map = analyze_mix(mix);
     assert!((map.tempo.bpm - 150.0).abs() < 2.0, "{}", map.tempo.bpm);
-    let scores = score_beats(&beats, &beat_times(&map));
-    assert!(scores.f_measure >= 0.95, "{scores:?}");
+    assert_tracks(&map, &beats);
 }
