@@ -67,26 +67,34 @@ fn log_ratio(curve: &[f32], beats: &[usize], radius: usize, fraction: f64) -> f6
 
 /// The frame `fraction` of the way from beat `a` to beat `b`.
 fn along(a: usize, b: usize, fraction: f64) -> usize {
-    a + ((b - a) as f64 * fraction) as usize
+    a + ((b - a) as f64 * fraction).round() as usize
 }
 
-/// The beats moved by `fraction` of their interval, with one more beat before
-/// the first and after the last when they fall inside `0..frames`.
+/// The beats moved by `fraction` of their interval (none from a single beat),
+/// with one more beat before the first when it falls at or after frame 0; the
+/// last moves by its interval before it, so it stays inside `0..frames` or goes.
 pub fn shift(beats: &[usize], fraction: f64, frames: usize) -> Vec<usize> {
+    let [a, b, ..] = *beats else { return Vec::new() };
     let mut out = Vec::with_capacity(beats.len() + 1);
-    if let [a, b, ..] = *beats
-        && let Some(before) = along(a, b, fraction).checked_sub(b - a)
-    {
-        out.push(before);
-    }
-    out.extend(beats.windows(2).map(|w| along(w[0], w[1], fraction)));
-    if let [.., a, b] = *beats {
-        let after = along(a, b, fraction) + (b - a);
-        if after < frames {
-            out.push(after);
-        }
-    }
+    out.extend(along(a, b, fraction).checked_sub(b - a));
+    out.extend(moved(beats, 0..beats.len(), fraction, frames));
     out
+}
+
+/// The beats `range` of `beats`, each moved by `fraction` of its interval in
+/// that direction (the one after it when moving later, the one before it when
+/// moving earlier, the other one at the ends), those that stay inside
+/// `0..frames`.
+pub fn moved(beats: &[usize], range: std::ops::Range<usize>, fraction: f64, frames: usize) -> Vec<usize> {
+    range
+        .filter_map(|j| {
+            let next = beats.get(j + 1).map(|&b| b - beats[j]);
+            let previous = j.checked_sub(1).map(|p| beats[j] - beats[p]);
+            let interval = if fraction >= 0.0 { next.or(previous) } else { previous.or(next) }.unwrap_or(0);
+            let at = (beats[j] as f64 + fraction * interval as f64).round();
+            (at >= 0.0 && at < frames as f64).then_some(at as usize)
+        })
+        .collect()
 }
 
 fn peak_near(curve: &[f32], at: usize, radius: usize) -> f32 {

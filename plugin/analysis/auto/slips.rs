@@ -10,6 +10,8 @@
 //! line, at the same tempo: where a player drifts or rushes, the tempo moves
 //! around the place where the phase does, and the tracker is left alone.
 
+use super::phase::moved;
+
 /// Most beats a slip may take: the tracker spreads a phase change over many
 /// slightly short or long intervals, which is cheaper than one odd interval.
 const WINDOW: usize = 24;
@@ -63,24 +65,24 @@ pub fn align(beats: &[usize], score: &[f32]) -> Vec<usize> {
         .iter()
         .zip(&phase)
         .map(|(range, &phase)| {
-            let moved = shift(beats, range.clone(), -phase, score.len());
-            let kept = strength(&moved) >= MIN_STRENGTH * strength(&beats[range.clone()]);
+            let section = moved(beats, range.clone(), -phase, score.len());
+            let kept = strength(&section) >= MIN_STRENGTH * strength(&beats[range.clone()]);
             if kept { -phase } else { 0.0 }
         })
         .collect();
 
     let mut out: Vec<usize> = Vec::with_capacity(beats.len() + 8);
     for (k, range) in sections.iter().enumerate() {
-        let moved = shift(beats, range.clone(), moves[k], score.len());
+        let section = moved(beats, range.clone(), moves[k], score.len());
         if k > 0 {
             if moves[k] == moves[k - 1] {
                 // Both sides stay as they are to each other: so do the beats of the slip.
-                out.extend(shift(beats, sections[k - 1].end..range.start, moves[k], score.len()));
-            } else if let (Some(&last), Some(&first)) = (out.last(), moved.first()) {
+                out.extend(moved(beats, sections[k - 1].end..range.start, moves[k], score.len()));
+            } else if let (Some(&last), Some(&first)) = (out.last(), section.first()) {
                 fill(&mut out, last, first, slips[k - 1].period);
             }
         }
-        for b in moved {
+        for b in section {
             if out.last().is_none_or(|&l| b > l) {
                 out.push(b);
             }
@@ -160,20 +162,6 @@ fn line(beats: &[usize]) -> Option<f64> {
 /// `x` wrapped into -0.5..=0.5.
 fn wrap(x: f64) -> f64 {
     x - x.round()
-}
-
-/// The beats `range` of `beats`, each moved by `phase` of its interval in that
-/// direction, those that stay inside `0..frames`.
-fn shift(beats: &[usize], range: std::ops::Range<usize>, phase: f64, frames: usize) -> Vec<usize> {
-    range
-        .filter_map(|j| {
-            let next = beats.get(j + 1).map(|&b| b - beats[j]);
-            let previous = j.checked_sub(1).map(|p| beats[j] - beats[p]);
-            let interval = if phase >= 0.0 { next.or(previous) } else { previous.or(next) }.unwrap_or(0);
-            let at = (beats[j] as f64 + phase * interval as f64).round();
-            (at >= 0.0 && at < frames as f64).then_some(at as usize)
-        })
-        .collect()
 }
 
 /// Pushes evenly spaced beats between `last` and `first`, about `period` apart.
