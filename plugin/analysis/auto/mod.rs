@@ -163,9 +163,11 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
     let frames = level::best_level(&score, &estimate.local_period, &estimate.tempogram, params.tightness);
     let frames = sections::at_main_tempo(&score, frames, &estimate.tempogram, params.tightness);
     let frames = slips::align(&frames, &score);
-    let low = normalised_novelty(&features.low_onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
+    // A band with no onsets at all (silence there) gives a flat curve, not an error.
+    let band_novelty = |onset: &[f32]| normalised_novelty(onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
+    let low = band_novelty(&features.low_onset);
     let phase_radius = ((estimate.period / 16.0).round() as usize).max(1);
-    let bright = normalised_novelty(&features.bright_onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
+    let bright = band_novelty(&features.bright_onset);
     let frames = match phase::best_shift(&novelty, &bright, &low, &frames, phase_radius) {
         Some(fraction) => phase::shift(&frames, fraction, novelty.len()),
         None => frames,
@@ -175,7 +177,7 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
     }
 
     let radius = ((estimate.period / 8.0).round() as usize).max(1);
-    let bass = normalised_novelty(&features.bass_onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
+    let bass = band_novelty(&features.bass_onset);
     let bass_accents = meter::accents_at(&bass, &frames, radius);
     let change = meter::harmonic_change(&features.chroma, &frames);
     let per_bar = meter::beats_per_bar(&bass_accents, params.triple_meter_bias);
