@@ -11,6 +11,9 @@ subdivisions, which is what a listener taps. Beats are listed from the bar line 
 before the first note to the end of the last note, so the truth never asks for beats
 in silence.
 
+Where the notes avoid the tempo map's 16th-note grid, sitting a fixed number of ticks off
+it, the beats move with them onto the notes' own grid (`grid_offset`).
+
 A tempo map is only a beat truth when the notes follow it: `has_grid` checks that the
 note onsets cluster at some position within the 16th note. Files converted from Doom's
 MUS format with a fixed tick clock (140 ticks/s written as 89 ticks per quarter at
@@ -146,7 +149,25 @@ def beats(path):
             out.append((tick, k + 1))
         bar_tick += step * per_bar
     first_bar = max([t for t, k in out if k == 1 and t <= first] or [0])
-    return [(tmap.seconds(t), k) for t, k in out if t >= first_bar], tmap, sigs, first, last
+    shift = grid_offset(division, onsets)
+    return [(tmap.seconds(t + shift), k) for t, k in out if t >= first_bar], tmap, sigs, first, last
+
+
+def grid_offset(division, onsets):
+    """Ticks by which the notes' grid sits off the tempo map's, or 0 where the notes use the
+    map's grid. Some files put their notes a fixed number of ticks late (Planet Blupi's
+    music004-009, most of them by a tenth of a beat, 45-65 ms): almost none of their onsets
+    is on the map's 16th notes, and a truth on the map would be that much before the music.
+    There the beats move by the median of each onset's signed distance to its nearest 16th.
+    Where the map's grid holds at least the uniform share (a tenth) of the onsets, it stays
+    the truth: the sequenced songs measured hold 0.27-1.00 of their onsets there (several of
+    Freedoom's put the rest a few ticks late)."""
+    sixteenth = division / 4
+    offsets = sorted(tick - round(tick / sixteenth) * sixteenth for tick in onsets)
+    on_grid = sum(abs(offset) <= sixteenth / 20 for offset in offsets)
+    if on_grid >= len(offsets) / 10:
+        return 0
+    return offsets[len(offsets) // 2]
 
 
 # General MIDI drum channel (10, counted from 1) notes of the snare: acoustic and electric.
@@ -179,19 +200,22 @@ def info(path):
     dur = tmap.seconds(last)
     first = tmap.seconds(min(onsets, default=0))
     return (f'{path}\t{dur:7.1f}s\ttempos={len(tempos)} {bpms[:6]}\tmeters={meters}\tfirst={first:.2f}s'
-            f'\tgrid={grid_share(division, onsets):.2f}')
+            f'\tgrid={grid_share(division, onsets):.2f}'
+            f'\toffset={grid_offset(division, onsets) / division:+.3f} beat')
 
 
 def snare(path):
     """Where the snare falls against the notated quarter notes, counted in groups of four:
     the share of its velocity on beats 2 and 4 (a backbeat at the notated level), on beat 3
     (a backbeat at the half-note level) and on the eighths between the beats (a backbeat at
-    the eighth-note level). Hits more than a quarter of a 16th off the grid are left out."""
-    division, _, _, _, _, hits = parse(path)
+    the eighth-note level). Hits more than a quarter of a 16th off the notes' grid are left
+    out."""
+    division, _, _, onsets, _, hits = parse(path)
+    shift = grid_offset(division, onsets)
     share = {'2&4': 0, '3': 0, 'ands': 0}
     total = 0
     for tick, velocity in hits:
-        sixteenths = tick * 4 / division
+        sixteenths = (tick - shift) * 4 / division
         if abs(sixteenths - round(sixteenths)) > 0.25:
             continue
         position = round(sixteenths) % 16
