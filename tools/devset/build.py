@@ -82,11 +82,10 @@ def held_out(midis):
     return names
 
 
-def unusable(mid):
-    """Why a MIDI file gives no beat truth to score against, or None."""
+def unusable(mid, beats):
+    """Why a MIDI file with these `beats` gives no beat truth to score against, or None."""
     if not midi_beats.has_grid(mid):
         return 'its notes do not follow its tempo map'
-    beats = midi_beats.beats(mid)[0]
     if not beats or beats[-1][0] < MIN_SECONDS:
         return f'shorter than {MIN_SECONDS:.0f} s'
     return None
@@ -139,7 +138,8 @@ def main(args):
         mid, wav = os.path.join(out, name + '.mid'), os.path.join(out, name + '.wav')
         with open(mid, 'wb') as f:
             f.write(midis[name])
-        reason = unusable(mid)
+        beats = midi_beats.beats(mid)[0]
+        reason = unusable(mid, beats)
         if reason:
             os.remove(mid)
             print(f'{name}: {reason}, skipped')
@@ -148,7 +148,7 @@ def main(args):
                        check=True, stdout=subprocess.DEVNULL)
         trim_trailing_silence(wav)
         with open(os.path.join(out, name + '.beats'), 'w') as f:
-            for seconds, in_bar in midi_beats.beats(mid)[0]:
+            for seconds, in_bar in beats:
                 f.write(f'{seconds:.6f}\t{in_bar}\n')
         print(midi_beats.info(mid))
 
