@@ -211,6 +211,33 @@ impl BeatMap {
         self.beats.partition_point(|beat| beat.time <= seconds).checked_sub(1)
     }
 
+    /// Beats to a bar: the most beats any bar of the map counts (4 for a map without beats).
+    pub fn beats_per_bar(&self) -> u8 {
+        self.beats.iter().map(|b| b.in_bar).max().filter(|&n| n > 0).unwrap_or(4)
+    }
+
+    /// How many bars the beats fall into (the last bar may be a lone final downbeat).
+    pub fn bar_count(&self) -> u32 {
+        self.beats.last().map_or(0, |b| b.bar + 1)
+    }
+
+    /// The beat number (as [`Self::beat_at`] counts) where bar `bar` begins (0 = the first
+    /// bar): its downbeat, or the song's first beat for a pick-up first bar. Bars past the last
+    /// one continue in the song's meter from the last bar's downbeat, so the result always
+    /// converts to seconds with [`Self::seconds_at`].
+    pub fn bar_start(&self, bar: u32) -> f64 {
+        let beats = &self.beats;
+        let per_bar = f64::from(self.beats_per_bar());
+        let first = beats.partition_point(|b| b.bar < bar);
+        if first < beats.len() {
+            return first as f64;
+        }
+        let Some(last) = beats.last() else { return f64::from(bar) * per_bar };
+        let last_first = beats.partition_point(|b| b.bar < last.bar);
+        let downbeat = last_first as f64 - f64::from(beats[last_first].in_bar.saturating_sub(1));
+        downbeat + f64::from(bar - last.bar) * per_bar
+    }
+
     /// Seconds per beat where there are too few beats to measure it.
     fn fallback_period(&self) -> f64 {
         if self.tempo.bpm.is_finite() && self.tempo.bpm > 0.0 { 60.0 / self.tempo.bpm } else { 0.5 }
@@ -231,6 +258,21 @@ impl Beat {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bars_start_on_their_downbeats_and_continue_past_the_song() {
+        let map = grid_with_tempo_change();
+        assert_eq!((map.beats_per_bar(), map.bar_count()), (4, 5));
+        assert_eq!(map.bar_start(0), 0.0);
+        assert_eq!(map.bar_start(3), 12.0);
+        assert!((map.seconds_at(map.bar_start(3)) - map.beats[12].time).abs() < 1e-12, "after the tempo change");
+        assert_eq!(map.bar_start(7), 28.0, "two bars after the last bar's downbeat");
+        // A pick-up: the song starts on beat 3, so bar 0 is its first beat and bar 1 two beats on.
+        let listed: Vec<ListedBeat> =
+            (0..6).map(|i| ListedBeat { time: 0.5 * f64::from(i), in_bar: Some((i + 2) % 4 + 1) }).collect();
+        let pickup = BeatMap::from_listed_beats(&listed, 3.0);
+        assert_eq!((pickup.bar_start(0), pickup.bar_start(1), pickup.bar_start(2)), (0.0, 2.0, 6.0));
+    }
 
     fn grid_with_tempo_change() -> BeatMap {
         let mut map = BeatMap::constant_tempo(120.0, 10.0, 0.25, 4);

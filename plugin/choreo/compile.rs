@@ -14,7 +14,7 @@ use super::timeline::{TimedMove, Timeline};
 use crate::analysis::BeatMap;
 use crate::motion::track::{FootKey, Track};
 use crate::motion::{BodyDims, ControlId, FootControl, Side};
-use crate::script::{DancePlan, PartRef, PlannedMove, SourceLocation, TroupePlan};
+use crate::script::{self, DancePlan, PartRef, PlannedMove, SourceLocation, StartGrid, TroupePlan};
 
 /// How a plan is turned into a timeline.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -34,6 +34,16 @@ pub struct CompileSettings {
     pub facing: f32,
     /// The whole dance starts this many beats later (`OFFSET:` in a master script).
     pub offset_beats: f64,
+    /// Move `START f` frames onto the song's nearest beat (a frame further than 1/16 beat
+    /// from it is warned about either way). Off keeps the thesis's exact frames.
+    pub snap_starts: bool,
+}
+
+impl CompileSettings {
+    /// Where this compile puts START points: on `beats`, at `fps`.
+    pub fn start_grid<'a>(&self, beats: &'a BeatMap) -> StartGrid<'a> {
+        StartGrid { map: beats, fps: self.fps, snap: self.snap_starts, warn: true }
+    }
 }
 
 impl Default for CompileSettings {
@@ -47,6 +57,7 @@ impl Default for CompileSettings {
             position: Vec3::ZERO,
             facing: 0.0,
             offset_beats: 0.0,
+            snap_starts: true,
         }
     }
 }
@@ -212,21 +223,15 @@ fn place_segments<'a>(
     settings: &CompileSettings,
     warnings: &mut Vec<Warning>,
 ) -> Vec<Pending<'a>> {
-    let fps = if settings.fps.is_finite() && settings.fps > 0.0 { settings.fps } else { 24.0 };
     let offset = if settings.offset_beats.is_finite() { settings.offset_beats } else { 0.0 };
+    let (placed, diagnostics) = script::place_segments(plan, &settings.start_grid(beats));
+    for d in diagnostics {
+        let at = placed.first().map_or(0.0, |p| p.start) + offset;
+        warnings.push(Warning { message: d.message.clone(), origin: vec![d.location()], beat: at });
+    }
     let mut pending: Vec<Pending<'a>> = Vec::new();
-    let mut previous_end: Option<f64> = None;
-    for (segment, seg) in plan.segments.iter().enumerate() {
-        let start = match seg.start_frame {
-            Some(frame) => beats.beat_at(f64::from(frame.max(1) - 1) / fps) + offset,
-            None => previous_end.unwrap_or_else(|| beats.beat_at(0.0) + offset),
-        };
-        if let Some(end) = previous_end
-            && start < end
-        {
-            // The START frame wins: what the earlier segments had not begun is cut.
-            pending.retain(|p| p.slot.0 < start);
-        }
+    for (segment, (seg, at)) in plan.segments.iter().zip(&placed).enumerate() {
+        let start = at.start + offset;
         for (index, m) in seg.moves.iter().enumerate() {
             let values = [m.slot_start, m.slot_end, m.start, m.end];
             if values.iter().any(|v| !v.is_finite()) || m.end < m.start || m.slot_end < m.slot_start {
@@ -235,6 +240,10 @@ fn place_segments<'a>(
                     origin: m.origin.clone(),
                     beat: start,
                 });
+                continue;
+            }
+            // A later START cut the segment: what had not begun by then is left out.
+            if at.cut && at.start + m.slot_start >= at.end {
                 continue;
             }
             let carries_body = registry.get(&m.name).is_some_and(|motion| motion.carries_body());
@@ -247,10 +256,32 @@ fn place_segments<'a>(
                 carries_body,
             });
         }
-        let length = if seg.length.is_finite() { seg.length.max(0.0) } else { 0.0 };
-        previous_end = Some(start + length);
     }
     pending
+}
+
+/// Every span longer than a bar where the song has beats and the dancer of `timeline` no move
+/// (an explicit WAIT is a move), as a warning located at the move before it (or after it, for
+/// the song's opening). Not part of [`compile`]'s warnings: it says how a dance fits a song,
+/// which only the caller knows `beats` to be.
+pub fn idle_warnings(timeline: &Timeline, beats: &BeatMap) -> Vec<Warning> {
+    let moves = &timeline.moves;
+    let spans = script::idle_spans(moves.iter().map(|m| (m.slot_start_beat, m.slot_end_beat)), beats);
+    spans
+        .into_iter()
+        .map(|span| {
+            let before = moves
+                .iter()
+                .filter(|m| m.slot_end_beat <= span.start + 1e-6)
+                .max_by(|a, b| a.slot_end_beat.total_cmp(&b.slot_end_beat));
+            let near = before.or_else(|| moves.iter().find(|m| m.slot_start_beat >= span.end - 1e-6));
+            Warning {
+                message: format!("the dancer {}", span.describe(beats)),
+                origin: near.map(|m| m.origin.clone()).unwrap_or_default(),
+                beat: span.start,
+            }
+        })
+        .collect()
 }
 
 /// The dancer standing in the Celtic position.
@@ -352,7 +383,7 @@ fn settle_state(state: &mut FootState, tracks: &Tracks, dims: &BodyDims) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::script::Segment;
+    use crate::script::{Segment, StartPoint};
 
     fn planned(name: &str, part: Option<PartRef>, slot: (f64, f64)) -> PlannedMove {
         PlannedMove {
@@ -372,7 +403,7 @@ mod tests {
         let length = moves.iter().map(|m| m.slot_end).fold(0.0, f64::max);
         DancePlan {
             file: "x.dance".into(),
-            segments: vec![Segment { start_frame: Some(1), moves, length, origin: None }],
+            segments: vec![Segment { start: Some(StartPoint::Frame(1)), moves, length, origin: None }],
         }
     }
 

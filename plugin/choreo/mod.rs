@@ -11,7 +11,7 @@ mod timeline;
 #[cfg(test)]
 mod tests;
 
-pub use compile::{CompileSettings, CompiledCharacter, Warning, compile, compile_troupe};
+pub use compile::{CompileSettings, CompiledCharacter, Warning, compile, compile_troupe, idle_warnings};
 pub use foot_state::{FootState, PlantedFoot};
 pub use groove::{GrooveSettings, GrooveTimeline, compile_groove};
 pub use primitives::{LegRule, MoveContext, PrimitiveMotion, PrimitiveRegistry, Tracks};

@@ -1,6 +1,7 @@
 //! Syntax trees of the three script kinds, as written (names not yet looked up).
 
 use super::diagnostic::Span;
+use super::plan::StartPoint;
 
 /// A value and where it was written.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -24,8 +25,8 @@ pub struct DanceAst {
 /// One statement of a sequence script.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum DanceItem {
-    /// `START f`: a new segment starting at animation frame `f`.
-    Start(Spanned<u32>),
+    /// `START f`, `START BEAT n`, `START BAR n`: a new segment.
+    Start(Spanned<StartPoint>),
     /// `NAME;`, `(NAME);` and their variants.
     Move(MoveStmt),
 }
@@ -87,10 +88,10 @@ pub struct GrooveAst {
     pub intervals: Vec<IntervalDecl>,
 }
 
-/// `START f` and everything up to the next `START`.
+/// `START …` and everything up to the next `START`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct IntervalDecl {
-    pub frame: Spanned<u32>,
+    pub start: Spanned<StartPoint>,
     pub blocks: Vec<AttributeBlock>,
     /// `DRUM_NAME x`, `DRUM_TYPE same|alternate`, `UPDOWNTYPE same|alternate`.
     pub settings: Vec<Binding>,

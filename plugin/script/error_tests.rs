@@ -1,6 +1,7 @@
 //! Every error and warning class, with the line, column and message it is reported at.
 
 use super::*;
+use crate::analysis::BeatMap;
 use crate::choreo::style::{StyleCatalog, StyleRegistry};
 
 /// The diagnostics of a sequence script resolved on its own (Celtic).
@@ -44,7 +45,7 @@ fn syntax_errors_in_sequence_scripts() {
     let huge = "9".repeat(30);
     only(&dance(&format!("HOP {huge};")), Error, 1, 5, &format!("{huge} is too large (at most 1000000000)"));
     only(&dance("HOP 2.5;"), Error, 1, 5, "expected a whole number, found `2.5`");
-    only(&dance("START\nWAIT;"), Error, 2, 1, "expected a frame number after START, found `WAIT`");
+    only(&dance("START\nWAIT;"), Error, 2, 1, "expected a frame number, BEAT or BAR after START, found `WAIT`");
     only(&dance("@HOP;"), Error, 1, 1, "expected a move, `(` or START, found the character `@`");
 }
 
@@ -150,7 +151,8 @@ fn a_start_before_the_previous_segment_ends_cuts_it() {
     );
     assert!(r.diagnostics.is_empty());
     // 24 fps at 120 BPM: frame 49 is 2 s = beat 4, inside SIDESTEP 8.
-    let (placed, warnings) = place_segments(&r.value, &|f| f64::from(f - 1) / 24.0 * 2.0);
+    let map = BeatMap::constant_tempo(120.0, 60.0, 0.0, 4);
+    let (placed, warnings) = place_segments(&r.value, &StartGrid { map: &map, fps: 24.0, snap: true, warn: true });
     only(
         &warnings,
         Warning,
@@ -161,6 +163,82 @@ fn a_start_before_the_previous_segment_ends_cuts_it() {
     assert_eq!((placed[0].end, placed[0].cut, placed[1].start), (4.0, true, 4.0));
     let spans = line_spans(&r.value, &placed);
     assert_eq!(spans.iter().map(|s| (s.line, s.end)).collect::<Vec<_>>(), vec![(2, 4.0), (4, 4.5)]);
+}
+
+/// The reel's grid: 118 BPM from 0.5 s, a tempo change to 124 BPM at bar 27 (beat 105).
+fn reel_like_grid() -> BeatMap {
+    let mut time = 0.5;
+    let listed: Vec<crate::analysis::ListedBeat> = (0..137u32)
+        .map(|i| {
+            let beat = crate::analysis::ListedBeat { time, in_bar: Some((i % 4) as u8 + 1) };
+            time += if i < 104 { 60.0 / 118.0 } else { 60.0 / 124.0 };
+            beat
+        })
+        .collect();
+    BeatMap::from_listed_beats(&listed, 71.0)
+}
+
+#[test]
+fn a_start_frame_off_the_beat_grid_is_warned_about_with_both_fixes_and_snapped() {
+    let r =
+        resolve_dance("t.dance", "START 13\nHOP;\nSTART 505\nHOP;", &StyleCatalog::celtic(), ResolveOptions::default());
+    assert!(r.diagnostics.is_empty());
+    let map = reel_like_grid();
+    let grid = StartGrid { map: &map, fps: 24.0, snap: true, warn: true };
+    let (placed, warnings) = place_segments(&r.value, &grid);
+    only(
+        &warnings,
+        Warning,
+        3,
+        1,
+        "START 505 is 21.000 s, 0.32 beats after beat 41 (20.839 s); write START 501 or START BEAT 41; \
+         it is moved onto beat 41",
+    );
+    assert_eq!((placed[0].start, placed[1].start), (0.0, 40.0), "frame 13 is on beat 1; 505 snapped to beat 41");
+    // Snapping off: the thesis's exact frame, and the same warning without the move.
+    let (placed, warnings) = place_segments(&r.value, &StartGrid { snap: false, ..grid });
+    assert!((map.seconds_at(placed[1].start) - 21.0).abs() < 1e-9);
+    assert!(warnings[0].message.ends_with("write START 501 or START BEAT 41"), "{}", warnings[0].message);
+    // A frame within 1/16 beat of a beat is on the grid: no warning, and snapped all the same.
+    let r = resolve_dance("t.dance", "START 501\nHOP;", &StyleCatalog::celtic(), ResolveOptions::default());
+    let (placed, warnings) = place_segments(&r.value, &grid);
+    assert!(warnings.is_empty());
+    assert_eq!(placed[0].start, 40.0);
+}
+
+#[test]
+fn start_bar_and_start_beat_follow_the_beat_map_through_a_tempo_change() {
+    let text = "START BAR 27\nHOP;\nSTART BEAT 41\nHOP;\nSTART BAR 40\nHOP;\nSTART BEAT 300\nHOP;";
+    let r = resolve_dance("t.dance", text, &StyleCatalog::celtic(), ResolveOptions::default());
+    assert!(r.diagnostics.is_empty(), "{}", r.render_diagnostics());
+    let map = reel_like_grid();
+    let (placed, warnings) = place_segments(&r.value, &StartGrid { map: &map, fps: 24.0, snap: true, warn: true });
+    let starts: Vec<f64> = placed.iter().map(|p| p.start).collect();
+    // Bar 27 is beat 105 (index 104), the first beat at 124 BPM; bar 40 continues past the
+    // last bar (35, a lone final downbeat at index 136) in 4/4.
+    assert_eq!(starts, [104.0, 40.0, 156.0, 299.0]);
+    assert!((map.seconds_at(104.0) - map.beats[104].time).abs() < 1e-12);
+    let messages: Vec<&str> = warnings.iter().map(|w| w.message.as_str()).collect();
+    assert!(messages.contains(&"START BAR 40 is after the song's last bar (bar 35)"), "{messages:?}");
+    assert!(messages.contains(&"START BEAT 300 is after the song's last beat (beat 137)"), "{messages:?}");
+    // The START BEAT 41 comes before bar 27's segment ends? No: bar 27's HOP ends at 104.5,
+    // so BEAT 41 (40) cuts it there and is warned about.
+    assert!(messages.iter().any(|m| m.starts_with("this START begins at beat 40.000")), "{messages:?}");
+}
+
+#[test]
+fn idle_spans_are_every_gap_longer_than_a_bar_while_the_song_has_beats() {
+    let map = reel_like_grid();
+    // Moves on beats 0..8 and 10..70 (a 2-beat gap: not a bar), then nothing to the end (136).
+    let spans = idle_spans([(0.0, 8.0), (10.0, 70.0)], &map);
+    assert_eq!(spans, [IdleSpan { start: 70.0, end: 136.0 }]);
+    assert_eq!(
+        spans[0].describe(&map),
+        "stands still from 36.09 s to 68.87 s (66 beats: beats 71 to 137, bars 18 to 35) while the song plays"
+    );
+    // A late start is idle too; a WAIT is a move like any other.
+    assert_eq!(idle_spans([(5.0, 136.0)], &map), [IdleSpan { start: 0.0, end: 5.0 }]);
+    assert!(idle_spans([(0.0, 136.0)], &map).is_empty());
 }
 
 #[test]
@@ -349,8 +427,8 @@ fn mapping_script_errors() {
         &groove("START 9 WEAK_BEAT LIFT: Arm;\nSTART 5 WEAK_BEAT LIFT: Arm;"),
         Warning,
         2,
-        7,
-        "START 5 is not after the previous START 9: the earlier interval gets no frames",
+        1,
+        "START 5 is not after the previous START 9: the earlier interval gets no time",
     );
     only(
         &groove("START 1 WEAK_BEAT LIFT: Arm; DRUM_NAME a DRUM_NAME b"),

@@ -33,7 +33,9 @@ fn dance(name: &str) -> DancePlan {
 /// Line spans of a plan, START frames placed at 24 fps and 120 BPM (the fixtures' only START is
 /// frame 1, beat 0).
 fn spans(plan: &DancePlan) -> Vec<LineSpan> {
-    let (placed, warnings) = place_segments(plan, &|f| f64::from(f - 1) / 24.0 * 2.0);
+    let map = crate::analysis::BeatMap::constant_tempo(120.0, 600.0, 0.0, 4);
+    let grid = StartGrid { map: &map, fps: 24.0, snap: true, warn: true };
+    let (placed, warnings) = place_segments(plan, &grid);
     assert!(warnings.is_empty());
     line_spans(plan, &placed)
 }
@@ -149,8 +151,9 @@ fn figures_4_1_and_4_2_resolve() {
     let (path, text) = read("fig4_1.groove");
     let r = resolve_groove(&path, &text, &hiphop);
     no_diagnostics(&r);
-    let frames: Vec<_> = r.value.intervals.iter().map(|i| (i.start_frame, i.end_frame)).collect();
-    assert_eq!(frames, vec![(180, Some(460)), (460, Some(680)), (680, None)]);
+    let frames: Vec<_> = r.value.intervals.iter().map(|i| (i.start, i.end)).collect();
+    let frame = StartPoint::Frame;
+    assert_eq!(frames, vec![(frame(180), Some(frame(460))), (frame(460), Some(frame(680))), (frame(680), None)]);
     assert_eq!(r.value.intervals[2].mappings[0].moves.len(), 3);
 
     let (path, text) = read("fig4_2.groove");

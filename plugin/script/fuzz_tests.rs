@@ -98,7 +98,8 @@ fn exercise(text: &str) {
 
     let dance = resolve_dance("t.dance", text, &celtic, options);
     assert_inside(&dance.diagnostics, &dance.sources);
-    let (placed, warnings) = place_segments(&dance.value, &|f| f64::from(f) / 12.0);
+    let map = crate::analysis::BeatMap::constant_tempo(120.0, 60.0, 0.0, 4);
+    let (placed, warnings) = place_segments(&dance.value, &StartGrid { map: &map, fps: 24.0, snap: true, warn: true });
     assert_inside(&warnings, &dance.sources);
     let spans = line_spans(&dance.value, &placed);
     let _ = sync_report(&[spans.clone(), spans]);

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::plan::SourceLocation;
+use super::plan::{SourceLocation, StartPoint};
 
 /// A resolved `.groove` script: its intervals in the order written.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -12,13 +12,13 @@ pub struct GroovePlan {
     pub intervals: Vec<GrooveInterval>,
 }
 
-/// `START f …`: the mappings in force from frame `start_frame` to the next interval's start
-/// (`end_frame`), the last one to the end of the song (`end_frame: None`).
+/// `START …`: the mappings in force from `start` to the next interval's start (`end`), the
+/// last one to the end of the song (`end: None`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GrooveInterval {
-    /// Animation frame (1 = time 0).
-    pub start_frame: u32,
-    pub end_frame: Option<u32>,
+    /// An animation frame (1 = time 0), a beat or a bar of the song.
+    pub start: StartPoint,
+    pub end: Option<StartPoint>,
     pub mappings: Vec<AttributeMapping>,
     /// `DRUM_NAME x`: the drum object DRUM moves hit when they name none.
     pub drum_name: Option<String>,

@@ -44,14 +44,18 @@ pub use parse_dance::parse_dance;
 pub use parse_groove::parse_groove;
 pub use parse_troupe::parse_troupe;
 pub use plan::{
-    CharacterPlan, DancePlan, PartRef, PlannedMove, Segment, SourceLocation, TroupePlan, TurnDirection, TurnSpec,
+    CharacterPlan, DancePlan, PartRef, PlannedMove, Segment, SourceLocation, StartPoint, TroupePlan, TurnDirection,
+    TurnSpec,
 };
 pub use report::{Timebase, dance_lines, dance_report, groove_report, troupe_report};
 pub use resolve_dance::{DanceResolver, MAX_SUB_MOVEMENTS, REST_BEATS, ResolveOptions, UserRoutine};
 pub use resolve_groove::resolve_groove;
 pub use resolve_troupe::{BODY_KEYS, DEFAULT_STYLE, SETTING_KEYS, resolve_troupe};
 pub use source::{FsSource, MemorySource, SourceProvider, read_sibling, sibling_candidates};
-pub use timing::{LineSpan, PlacedSegment, SyncReport, SyncRow, line_spans, place_segments, sync_report};
+pub use timing::{
+    IdleSpan, LineSpan, OFF_GRID_BEATS, PlacedSegment, StartGrid, SyncReport, SyncRow, idle_spans, line_spans,
+    place_segments, sync_report,
+};
 
 use crate::choreo::style::StyleCatalog;
 

@@ -19,9 +19,9 @@ pub fn parse_dance(file: &str, text: &str) -> (DanceAst, Vec<Diagnostic>) {
             }
             TokenKind::Word if p.at_keyword("START") => {
                 p.next();
-                // On a bad frame number nothing more is skipped: what follows is read as usual.
-                if let Some(frame) = p.number("a frame number after START") {
-                    items.push(DanceItem::Start(Spanned::new(frame.value, t.span.to(frame.span))));
+                // On a bad number nothing more is skipped: what follows is read as usual.
+                if let Some(start) = p.start_point(t.span) {
+                    items.push(DanceItem::Start(start));
                 }
                 if p.peek().kind == TokenKind::Semicolon {
                     p.next();
@@ -104,6 +104,7 @@ fn parse_move(p: &mut Parser, sub: bool, start: usize) -> Option<MoveStmt> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::script::StartPoint;
 
     fn parse_ok(text: &str) -> DanceAst {
         let (ast, diags) = parse_dance("t.dance", text);
@@ -126,7 +127,8 @@ mod tests {
         let ast = parse_ok(
             "START 1\nWAIT 3;\nSIDESTEP 10;\nLIFTLEG: RightLeg;\n(^^HOP);\nDROPLEG: RightLeg;\nTURN: Left 4;\n^^STAMP^: LeftLeg;",
         );
-        assert_eq!(ast.items[0], DanceItem::Start(Spanned::new(1, super::super::diagnostic::Span::new(0, 7))));
+        let start = Spanned::new(StartPoint::Frame(1), super::super::diagnostic::Span::new(0, 7));
+        assert_eq!(ast.items[0], DanceItem::Start(start));
         let m = moves(&ast);
         assert_eq!(m.len(), 7);
         assert_eq!((m[0].name.value.as_str(), m[0].count.as_ref().map(|c| c.value)), ("WAIT", Some(3)));
@@ -142,6 +144,28 @@ mod tests {
         let m = moves(&ast);
         assert_eq!(m[0].rests_after, 3);
         assert!(m[1].sub);
+    }
+
+    #[test]
+    fn start_takes_a_frame_a_beat_or_a_bar() {
+        let ast = parse_ok("START 505 HOP; start beat 41; HOP; START BAR 11\nHOP;");
+        let starts: Vec<StartPoint> = ast
+            .items
+            .iter()
+            .filter_map(|i| match i {
+                DanceItem::Start(s) => Some(s.value),
+                DanceItem::Move(_) => None,
+            })
+            .collect();
+        assert_eq!(starts, [StartPoint::Frame(505), StartPoint::Beat(41), StartPoint::Bar(11)]);
+        let (ast, diags) = parse_dance("t.dance", "START BAR 0 HOP; START BEAT HOP;");
+        assert_eq!(
+            ast.items[0],
+            DanceItem::Start(Spanned::new(StartPoint::Bar(1), super::super::diagnostic::Span::new(0, 11)))
+        );
+        assert_eq!(diags.len(), 2, "{diags:?}");
+        assert!(diags[0].message == "bars count from 1: START BAR 0 is read as START BAR 1" && !diags[0].is_error());
+        assert!(diags[1].is_error() && diags[1].expected.as_deref() == Some("a beat number after START BEAT"));
     }
 
     #[test]

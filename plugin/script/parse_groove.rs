@@ -27,8 +27,8 @@ pub fn parse_groove(file: &str, text: &str, style: &StyleCatalog) -> (GrooveAst,
             }
             TokenKind::Word if word == "START" => {
                 p.next();
-                if let Some(frame) = p.number("a frame number after START") {
-                    intervals.push(IntervalDecl { frame, blocks: Vec::new(), settings: Vec::new() });
+                if let Some(start) = p.start_point(t.span) {
+                    intervals.push(IntervalDecl { start, blocks: Vec::new(), settings: Vec::new() });
                 }
             }
             TokenKind::Word if ATTRIBUTES.contains(&word.as_str()) || SETTINGS.contains(&word.as_str()) => {

@@ -5,6 +5,7 @@ use std::cell::Cell;
 use super::ast::Spanned;
 use super::diagnostic::{Diagnostic, SourceFile, Span};
 use super::lexer::{Lexer, Token, TokenKind};
+use super::plan::StartPoint;
 
 /// Largest number a script may write (frames, repeats, quarter turns).
 pub const MAX_NUMBER: u32 = 1_000_000_000;
@@ -107,6 +108,38 @@ impl<'a> Parser<'a> {
                 None
             }
         }
+    }
+
+    /// What follows `START` (already consumed, at `start`): a frame number, `BEAT n` or
+    /// `BAR n`. Frames, beats and bars count from 1: a 0 is read as 1, with a warning.
+    pub fn start_point(&mut self, start: Span) -> Option<Spanned<StartPoint>> {
+        let unit = ["BEAT", "BAR"].into_iter().find(|k| self.at_keyword(k));
+        if unit.is_some() {
+            self.next();
+        }
+        let what = match unit {
+            Some("BEAT") => "a beat number after START BEAT",
+            Some(_) => "a bar number after START BAR",
+            None => "a frame number, BEAT or BAR after START",
+        };
+        let n = self.number(what)?;
+        let span = start.to(n.span);
+        if n.value == 0 {
+            let (counted, written) = match unit {
+                Some("BEAT") => ("beats", "START BEAT"),
+                Some(_) => ("bars", "START BAR"),
+                None => ("frames", "START"),
+            };
+            let d = self.file.warning(span, format!("{counted} count from 1: {written} 0 is read as {written} 1"));
+            self.diagnostics.push(d);
+        }
+        let n = n.value.max(1);
+        let point = match unit {
+            Some("BEAT") => StartPoint::Beat(n),
+            Some(_) => StartPoint::Bar(n),
+            None => StartPoint::Frame(n),
+        };
+        Some(Spanned::new(point, span))
     }
 
     /// A scene name (may contain `:`), or "expected …".

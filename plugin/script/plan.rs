@@ -53,11 +53,11 @@ pub struct DancePlan {
 }
 
 /// A run of movements that starts either where the previous segment ended
-/// (`start_frame: None`) or at an animation frame (`START f`).
+/// (`start: None`) or where its `START` says.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Segment {
-    /// `START f`: the frame (1 = time 0) at which this segment begins.
-    pub start_frame: Option<u32>,
+    /// `START f`, `START BEAT n` or `START BAR n`: where this segment begins.
+    pub start: Option<StartPoint>,
     /// Movements in time order of their slots; beats are relative to the segment start.
     pub moves: Vec<PlannedMove>,
     /// Length of the segment in beats (the end of its last slot).
@@ -65,6 +65,30 @@ pub struct Segment {
     /// Where its `START` was written (`None` for moves before the first `START`).
     #[serde(default)]
     pub origin: Option<SourceLocation>,
+}
+
+/// Where a `START` puts what follows it, as written: an animation frame (the thesis's
+/// `START f`, frame 1 = time 0), or a beat or bar of the song's beat map, which follow the
+/// music whatever its tempo.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum StartPoint {
+    /// `START f`: animation frame `f` (1 = time 0).
+    Frame(u32),
+    /// `START BEAT n`: the song's `n`-th beat (1 = its first beat).
+    Beat(u32),
+    /// `START BAR n`: the downbeat of the song's `n`-th bar (1 = its first bar).
+    Bar(u32),
+}
+
+impl std::fmt::Display for StartPoint {
+    /// As a script writes it: `START 505`, `START BEAT 41`, `START BAR 11`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StartPoint::Frame(n) => write!(f, "START {n}"),
+            StartPoint::Beat(n) => write!(f, "START BEAT {n}"),
+            StartPoint::Bar(n) => write!(f, "START BAR {n}"),
+        }
+    }
 }
 
 /// One primitive movement, placed in time.

@@ -1,49 +1,50 @@
 //! The checker's text report: per character each line's start and end in beats (and seconds
-//! when the tempo is known), the totals, and a sync report across characters. Used by the
-//! `check` example; pure text, so it is tested here.
+//! when the tempo is known), the totals, the spans where a character stands still while the
+//! song plays, and a sync report across characters. Used by the `check` example; pure text, so
+//! it is tested here.
 
 use std::fmt::Write;
 
 use super::Diagnostic;
+use super::diagnostic::Severity;
 use super::groove_plan::GroovePlan;
 use super::plan::{DancePlan, TroupePlan};
-use super::timing::{LineSpan, line_spans, place_segments, sync_report};
+use super::timing::{IdleSpan, LineSpan, StartGrid, idle_spans, line_spans, place_segments, sync_report};
 
 /// How frames, beats and seconds relate for a report.
 pub struct Timebase<'a> {
-    /// Animation frames per second of `START f` (frame 1 = time 0).
-    pub fps: f64,
-    /// Seconds → beats (a beat map's `beat_at`, or `seconds × bpm / 60`).
-    pub beat_at: &'a dyn Fn(f64) -> f64,
-    /// Beats → seconds, when the tempo is known; reports then show seconds too.
-    pub seconds_at: Option<&'a dyn Fn(f64) -> f64>,
+    /// The beat map START points are placed on, and how.
+    pub grid: StartGrid<'a>,
+    /// The tempo is known (not assumed): reports show seconds too.
+    pub seconds: bool,
+    /// The map is the whole song: spans where a character stands still while it plays are
+    /// reported.
+    pub idle: bool,
 }
 
 impl Timebase<'_> {
-    /// The beat at which frame `frame` falls.
-    pub fn frame_beat(&self, frame: u32) -> f64 {
-        let fps = if self.fps.is_finite() && self.fps > 0.0 { self.fps } else { 24.0 };
-        (self.beat_at)(f64::from(frame.saturating_sub(1)) / fps)
-    }
-
     fn columns(&self, start: f64, end: f64) -> String {
-        match self.seconds_at {
-            Some(at) => format!("{start:>11.3}{end:>11.3}{:>11.3}{:>11.3}", at(start), at(end)),
-            None => format!("{start:>11.3}{end:>11.3}"),
+        let at = |b: f64| self.grid.map.seconds_at(b);
+        if self.seconds {
+            format!("{start:>11.3}{end:>11.3}{:>11.3}{:>11.3}", at(start), at(end))
+        } else {
+            format!("{start:>11.3}{end:>11.3}")
         }
     }
 
     fn beat_and_seconds(&self, beat: f64) -> String {
-        match self.seconds_at {
-            Some(at) => format!("beat {beat:.3}, {:.3} s", at(beat)),
-            None => format!("beat {beat:.3}"),
+        if self.seconds {
+            format!("beat {beat:.3}, {:.3} s", self.grid.map.seconds_at(beat))
+        } else {
+            format!("beat {beat:.3}")
         }
     }
 }
 
-/// A dance's lines on the beat axis, shifted by `offset` beats, and the START cut warnings.
+/// A dance's lines on the beat axis, shifted by `offset` beats, and the warnings about its
+/// START points (cuts, frames off the beat grid, beats or bars past the song).
 pub fn dance_lines(plan: &DancePlan, offset: f64, time: &Timebase) -> (Vec<LineSpan>, Vec<Diagnostic>) {
-    let (placed, warnings) = place_segments(plan, &|f| time.frame_beat(f));
+    let (placed, warnings) = place_segments(plan, &time.grid);
     let mut spans = line_spans(plan, &placed);
     for s in &mut spans {
         s.start += offset;
@@ -52,25 +53,60 @@ pub fn dance_lines(plan: &DancePlan, offset: f64, time: &Timebase) -> (Vec<LineS
     (spans, warnings)
 }
 
-fn write_lines(out: &mut String, title: &str, spans: &[LineSpan], time: &Timebase) {
+/// Where a dancer whose lines are `spans` stands still while the song plays (nothing where the
+/// map is not the song), each with a warning for `who` located at the line before it.
+fn idle(who: &str, plan: &DancePlan, spans: &[LineSpan], time: &Timebase) -> (Vec<IdleSpan>, Vec<Diagnostic>) {
+    if !time.idle {
+        return (Vec::new(), Vec::new());
+    }
+    let idle = idle_spans(spans.iter().map(|s| (s.start, s.end)), time.grid.map);
+    let warnings = idle
+        .iter()
+        .map(|span| {
+            let before = spans.iter().filter(|s| s.end <= span.start + 1e-6).max_by(|a, b| a.end.total_cmp(&b.end));
+            let line = before.or_else(|| spans.iter().find(|s| s.start >= span.end - 1e-6)).map_or(1, |s| s.line);
+            let at = super::plan::SourceLocation { file: plan.file.clone(), line, column: 1, length: 1 };
+            Diagnostic::at(Severity::Warning, &at, format!("{who} {}", span.describe(time.grid.map)))
+        })
+        .collect();
+    (idle, warnings)
+}
+
+fn write_lines(out: &mut String, title: &str, spans: &[LineSpan], idle: &[IdleSpan], time: &Timebase) {
     let _ = writeln!(out, "{title}");
-    let seconds = if time.seconds_at.is_some() { format!("{:>11}{:>11}", "start s", "end s") } else { String::new() };
+    let seconds = if time.seconds { format!("{:>11}{:>11}", "start s", "end s") } else { String::new() };
     let _ = writeln!(out, "  {:>5}{:>11}{:>11}{seconds}", "line", "start", "end");
     for s in spans {
         let _ = writeln!(out, "  {:>5}{}", s.line, time.columns(s.start, s.end));
     }
     let total = spans.iter().map(|s| s.end).fold(0.0, f64::max);
-    match time.seconds_at {
-        Some(at) => _ = writeln!(out, "  total {total:.3} beats, {:.3} s", at(total)),
-        None => _ = writeln!(out, "  total {total:.3} beats"),
+    if time.seconds {
+        let _ = writeln!(out, "  total {total:.3} beats, {:.3} s", time.grid.map.seconds_at(total));
+    } else {
+        let _ = writeln!(out, "  total {total:.3} beats");
+    }
+    for span in idle {
+        let _ = writeln!(out, "  idle {}", span.describe(time.grid.map));
+    }
+}
+
+/// Adds `new` to `all`, leaving out what is already there (characters sharing a dance share
+/// its warnings).
+fn add_new(all: &mut Vec<Diagnostic>, new: Vec<Diagnostic>) {
+    for d in new {
+        if !all.contains(&d) {
+            all.push(d);
+        }
     }
 }
 
 /// The report for one sequence script.
 pub fn dance_report(plan: &DancePlan, time: &Timebase) -> (String, Vec<Diagnostic>) {
-    let (spans, warnings) = dance_lines(plan, 0.0, time);
+    let (spans, mut warnings) = dance_lines(plan, 0.0, time);
+    let (idle, idle_warnings) = idle("the dance", plan, &spans, time);
+    warnings.extend(idle_warnings);
     let mut out = String::new();
-    write_lines(&mut out, &plan.file, &spans, time);
+    write_lines(&mut out, &plan.file, &spans, &idle, time);
     (out, warnings)
 }
 
@@ -81,17 +117,15 @@ pub fn troupe_report(plan: &TroupePlan, time: &Timebase) -> (String, Vec<Diagnos
     let mut dancers = Vec::new();
     for c in &plan.characters {
         let (spans, warnings) = dance_lines(&c.dance, c.offset_beats, time);
-        for w in warnings {
-            if !all_warnings.contains(&w) {
-                all_warnings.push(w);
-            }
-        }
+        add_new(&mut all_warnings, warnings);
+        let (idle, idle_warnings) = idle(&format!("character {}", c.id), &c.dance, &spans, time);
+        add_new(&mut all_warnings, idle_warnings);
         let mut title = format!("CHARACTER {} ({}, style {}", c.id, c.dance.file, c.style);
         if c.offset_beats != 0.0 {
             let _ = write!(title, ", offset {} beats", c.offset_beats);
         }
         title.push(')');
-        write_lines(&mut out, &title, &spans, time);
+        write_lines(&mut out, &title, &spans, &idle, time);
         out.push('\n');
         dancers.push(spans);
     }
@@ -138,11 +172,11 @@ pub fn groove_report(plan: &GroovePlan, time: &Timebase) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "{}", plan.file);
     for i in &plan.intervals {
-        let start = time.beat_and_seconds(time.frame_beat(i.start_frame));
-        let end = i.end_frame.map_or("the end of the song".to_string(), |f| {
-            format!("frame {f} ({})", time.beat_and_seconds(time.frame_beat(f)))
+        let start = time.beat_and_seconds(time.grid.place(i.start, None).0);
+        let end = i.end.map_or("the end of the song".to_string(), |e| {
+            format!("{e} ({})", time.beat_and_seconds(time.grid.place(e, None).0))
         });
-        let _ = writeln!(out, "  START {} ({start}) to {end}", i.start_frame);
+        let _ = writeln!(out, "  {} ({start}) to {end}", i.start);
         for m in &i.mappings {
             let moves: Vec<String> = m
                 .moves
@@ -173,9 +207,9 @@ mod tests {
         let text = "CHARACTER 1; CHARACTER 2 OFFSET: 1;\nMAPPING CHARACTER 1: a, CHARACTER 2: b;";
         let plan = resolve_troupe("t.troupe", text, &files, &StyleRegistry::builtin(), ResolveOptions::default());
         assert!(plan.diagnostics.is_empty(), "{:?}", plan.diagnostics);
-        let beat_at = |s: f64| s * 2.0;
-        let seconds_at = |b: f64| b / 2.0;
-        let time = Timebase { fps: 24.0, beat_at: &beat_at, seconds_at: Some(&seconds_at) };
+        let map = crate::analysis::BeatMap::constant_tempo(120.0, 600.0, 0.0, 4);
+        let time =
+            Timebase { grid: StartGrid { map: &map, fps: 24.0, snap: true, warn: true }, seconds: true, idle: false };
         let (text, warnings) = troupe_report(&plan.value, &time);
         assert!(warnings.is_empty());
         assert!(text.contains("CHARACTER 2 (b.dance, style celtic, offset 1 beats)"), "{text}");

@@ -14,7 +14,7 @@ use std::rc::Rc;
 use super::ast::{DanceAst, DanceItem, MoveStmt};
 use super::diagnostic::{Diagnostic, Severity, SourceFile, suggest};
 use super::parse_dance::parse_dance;
-use super::plan::{DancePlan, PartRef, PlannedMove, Segment, SourceLocation, TurnDirection, TurnSpec};
+use super::plan::{DancePlan, PartRef, PlannedMove, Segment, SourceLocation, StartPoint, TurnDirection, TurnSpec};
 use crate::choreo::style::{CatalogEntry, PartRule, Primitive, Routine, StyleCatalog, StyleRegistry};
 
 /// One rest (`^`) in beats.
@@ -124,30 +124,26 @@ impl<'a> DanceResolver<'a> {
     pub fn resolve_ast(&mut self, file: &str, text: &str, ast: &DanceAst) -> DancePlan {
         let src = SourceFile::new(file, text);
         let mut segments = Vec::new();
-        let mut current: (Option<u32>, Option<SourceLocation>, Vec<&MoveStmt>) = (None, None, Vec::new());
-        let mut flush =
-            |this: &mut Self, (frame, origin, stmts): (Option<u32>, Option<SourceLocation>, Vec<&MoveStmt>)| {
-                if frame.is_none() && stmts.is_empty() {
-                    return;
-                }
-                if stmts.is_empty()
-                    && let Some(at) = &origin
-                {
-                    this.diagnostics.push(Diagnostic::at(Severity::Warning, at, "START with no movements after it"));
-                }
-                let block = this.sequence(&src, &stmts, false);
-                // A sub-movement longer than its main movement may end after the last main slot.
-                let length = block.moves.iter().map(|m| m.slot_end).fold(block.length, f64::max);
-                segments.push(Segment { start_frame: frame, moves: sorted(block.moves), length, origin });
-            };
+        type Pending<'s> = (Option<StartPoint>, Option<SourceLocation>, Vec<&'s MoveStmt>);
+        let mut current: Pending = (None, None, Vec::new());
+        let mut flush = |this: &mut Self, (start, origin, stmts): Pending| {
+            if start.is_none() && stmts.is_empty() {
+                return;
+            }
+            if stmts.is_empty()
+                && let Some(at) = &origin
+            {
+                this.diagnostics.push(Diagnostic::at(Severity::Warning, at, "START with no movements after it"));
+            }
+            let block = this.sequence(&src, &stmts, false);
+            // A sub-movement longer than its main movement may end after the last main slot.
+            let length = block.moves.iter().map(|m| m.slot_end).fold(block.length, f64::max);
+            segments.push(Segment { start, moves: sorted(block.moves), length, origin });
+        };
         for item in &ast.items {
             match item {
-                DanceItem::Start(frame) => {
-                    if frame.value == 0 {
-                        self.diagnostics
-                            .push(src.warning(frame.span, "frames count from 1: START 0 is read as START 1"));
-                    }
-                    let next = (Some(frame.value.max(1)), Some(src.location(frame.span)), Vec::new());
+                DanceItem::Start(start) => {
+                    let next = (Some(start.value), Some(src.location(start.span)), Vec::new());
                     flush(self, std::mem::replace(&mut current, next));
                 }
                 DanceItem::Move(stmt) => current.2.push(stmt),
@@ -449,9 +445,9 @@ impl<'a> DanceResolver<'a> {
         let mut stmts = Vec::new();
         for item in &ast.items {
             match item {
-                DanceItem::Start(frame) => {
+                DanceItem::Start(start) => {
                     let msg = "START has no meaning in a routine and is ignored";
-                    self.diagnostics.push(src.warning(frame.span, msg));
+                    self.diagnostics.push(src.warning(start.span, msg));
                 }
                 DanceItem::Move(m) => stmts.push(m),
             }
@@ -584,7 +580,7 @@ mod tests {
     fn segments_start_where_their_start_says() {
         let p = plan("HOP;\nSTART 25\nTURN: Right 2;");
         assert_eq!(p.segments.len(), 2);
-        assert_eq!((p.segments[0].start_frame, p.segments[1].start_frame), (None, Some(25)));
+        assert_eq!((p.segments[0].start, p.segments[1].start), (None, Some(StartPoint::Frame(25))));
         assert_eq!(p.segments[1].origin.as_ref().map(|o| o.line), Some(2));
         let turn = TurnSpec { direction: TurnDirection::Right, quarters: 2 };
         assert!(p.segments[1].moves.iter().all(|m| m.turn == Some(turn)));

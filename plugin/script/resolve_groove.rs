@@ -8,7 +8,7 @@ use super::ast::{AttributeBlock, IntervalDecl};
 use super::diagnostic::{Diagnostic, SourceFile, suggest};
 use super::groove_plan::{AttributeMapping, GrooveInterval, GrooveMove, GroovePlan, MusicAttribute, Pairing};
 use super::parse_groove::parse_groove;
-use super::plan::SourceLocation;
+use super::plan::{SourceLocation, StartPoint};
 use crate::choreo::style::StyleCatalog;
 
 /// Parses and resolves a mapping script against `style` (normally [`StyleCatalog::hiphop`]).
@@ -19,14 +19,22 @@ pub fn resolve_groove(file: &str, text: &str, style: &StyleCatalog) -> Resolved<
     for decl in &ast.intervals {
         let interval = interval(&src, decl, style, &mut diagnostics);
         if let Some(prev) = intervals.last_mut() {
-            if interval.start_frame <= prev.start_frame {
+            // Frames, beats and bars compare only among themselves; the compiler orders mixed
+            // ones on the song's beat map.
+            let order = match (interval.start, prev.start) {
+                (StartPoint::Frame(a), StartPoint::Frame(b))
+                | (StartPoint::Beat(a), StartPoint::Beat(b))
+                | (StartPoint::Bar(a), StartPoint::Bar(b)) => Some(a.cmp(&b)),
+                _ => None,
+            };
+            if order.is_some_and(|o| o.is_le()) {
                 let msg = format!(
-                    "START {} is not after the previous START {}: the earlier interval gets no frames",
-                    interval.start_frame, prev.start_frame
+                    "{} is not after the previous {}: the earlier interval gets no time",
+                    interval.start, prev.start
                 );
-                diagnostics.push(src.warning(decl.frame.span, msg));
+                diagnostics.push(src.warning(decl.start.span, msg));
             }
-            prev.end_frame = Some(interval.start_frame);
+            prev.end = Some(interval.start);
         }
         intervals.push(interval);
     }
@@ -56,13 +64,13 @@ fn pairing(
 
 fn interval(src: &SourceFile, decl: &IntervalDecl, style: &StyleCatalog, out: &mut Vec<Diagnostic>) -> GrooveInterval {
     let mut result = GrooveInterval {
-        start_frame: decl.frame.value,
-        end_frame: None,
+        start: decl.start.value,
+        end: None,
         mappings: Vec::new(),
         drum_name: None,
         drum_type: None,
         updown_type: None,
-        origin: src.location(decl.frame.span),
+        origin: src.location(decl.start.span),
     };
     for setting in &decl.settings {
         let key = setting.key.value.as_str();

@@ -131,7 +131,8 @@ pub fn compile_groove(
         warnings: Vec::new(),
     };
     let mut random = Vec::new();
-    let mut pending = compiler.schedule(plan, &mut random);
+    let bounds = compiler.interval_bounds(plan);
+    let mut pending = compiler.schedule(plan, &bounds, &mut random);
     pending.sort_by(|a, b| a.start.total_cmp(&b.start).then(a.order.cmp(&b.order)));
     let mut i = 0;
     while i < pending.len() {
@@ -204,10 +205,23 @@ struct Compiler<'a> {
 }
 
 impl<'a> Compiler<'a> {
-    fn seconds_of_frame(&self, frame: u32) -> f64 {
-        let fps = self.settings.compile.fps;
-        let fps = if fps.is_finite() && fps > 0.0 { fps } else { 24.0 };
-        f64::from(frame.max(1) - 1) / fps
+    /// Each interval's start and end in song seconds: its START placed on the beat map (a
+    /// frame off the grid warned about and snapped as for Celtic dances), to the next START
+    /// or the song's end.
+    fn interval_bounds(&mut self, plan: &GroovePlan) -> Vec<(f64, f64)> {
+        let grid = self.settings.compile.start_grid(self.beats);
+        let seconds = |beat: f64| self.beats.seconds_at(beat);
+        let mut bounds = Vec::with_capacity(plan.intervals.len());
+        for interval in &plan.intervals {
+            let (from, warning) = grid.place(interval.start, Some(&interval.origin));
+            if let Some(d) = warning {
+                self.warnings.push(Warning { message: d.message.clone(), origin: vec![d.location()], beat: from });
+            }
+            let from = seconds(from);
+            let to = interval.end.map_or(self.beats.duration, |end| seconds(grid.place(end, None).0));
+            bounds.push((from, to.max(from)));
+        }
+        bounds
     }
 
     /// Adds a warning; one with a key is given only the first time (a mapping that fails
@@ -223,11 +237,9 @@ impl<'a> Compiler<'a> {
     }
 
     /// Every move of every interval at the moments its attribute occurs.
-    fn schedule(&self, plan: &'a GroovePlan, random: &mut Vec<RandomPick>) -> Vec<Pending<'a>> {
+    fn schedule(&self, plan: &'a GroovePlan, bounds: &[(f64, f64)], random: &mut Vec<RandomPick>) -> Vec<Pending<'a>> {
         let mut out = Vec::new();
-        for (i, interval) in plan.intervals.iter().enumerate() {
-            let from = self.seconds_of_frame(interval.start_frame);
-            let to = interval.end_frame.map_or(self.beats.duration, |f| self.seconds_of_frame(f)).max(from);
+        for (i, (interval, &(from, to))) in plan.intervals.iter().zip(bounds).enumerate() {
             for (j, mapping) in interval.mappings.iter().enumerate() {
                 let occ = occurrences(mapping.attribute, self.beats, from, to);
                 let mut push = |o: &Occurrence, m: usize, inverted: bool| {

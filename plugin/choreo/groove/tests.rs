@@ -81,9 +81,11 @@ fn largest_step(timeline: &Timeline, from: f64, to: f64) -> (f32, f64) {
     (worst, at)
 }
 
-/// The attribute a part is mapped to in the interval containing `t`.
-fn attribute_of(plan: &GroovePlan, fps: f64, t: f64, part: &str) -> Option<MusicAttribute> {
-    let interval = plan.intervals.iter().rev().find(|i| f64::from(i.start_frame - 1) / fps <= t + 1e-9)?;
+/// The attribute a part is mapped to in the interval containing `t`, the intervals placed as
+/// the compiler places them.
+fn attribute_of(plan: &GroovePlan, grid: &crate::script::StartGrid, t: f64, part: &str) -> Option<MusicAttribute> {
+    let from = |i: &crate::script::GrooveInterval| grid.map.seconds_at(grid.place(i.start, None).0);
+    let interval = plan.intervals.iter().rev().find(|i| from(i) <= t + 1e-9)?;
     interval.mappings.iter().find(|m| m.moves.iter().any(|mv| mv.part == part)).map(|m| m.attribute)
 }
 
@@ -97,7 +99,8 @@ fn check_figure(name: &str) {
     let beats = song(80.0);
     let settings = GrooveSettings::default();
     let (groove, warnings) = compile(&plan, &beats, &settings);
-    assert!(warnings.is_empty(), "{name}: {warnings:?}");
+    // The figures' START frames are the thesis's, for its own song: off this one's grid.
+    assert!(warnings.iter().all(|w| w.message.contains("; write START")), "{name}: {warnings:?}");
     let timeline = &groove.timeline;
     let majors: Vec<&TimedMove> = performed_majors(timeline).map(|(_, m)| m).collect();
     assert!(majors.len() > 40, "{name}: {} moves", majors.len());
@@ -106,7 +109,7 @@ fn check_figure(name: &str) {
             Some(PartRef::Control(p)) => p.as_str(),
             other => panic!("{other:?}"),
         };
-        let attribute = attribute_of(&plan, settings.compile.fps, m.start, part).unwrap();
+        let attribute = attribute_of(&plan, &settings.compile.start_grid(&beats), m.start, part).unwrap();
         match attribute {
             MusicAttribute::StrongBeat | MusicAttribute::WeakBeat => {
                 let beat: &Beat = beats
@@ -292,7 +295,7 @@ fn random_is_seeded_uses_every_candidate_and_one_move_per_run() {
     let mut different = false;
     for seed in 0..100 {
         let (g, warnings) = at(seed);
-        assert!(warnings.is_empty(), "{warnings:?}");
+        assert!(warnings.iter().all(|w| w.message.starts_with("START 200 is 8.292 s")), "{warnings:?}");
         different |= g.timeline != a.timeline;
         assert_eq!(g.random.len(), 3);
         for pick in &g.random {

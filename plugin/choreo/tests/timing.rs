@@ -102,10 +102,12 @@ fn controls_only_move_while_a_move_runs() {
 
 #[test]
 fn rests_shift_start_and_end_by_exactly_an_eighth_of_a_beat() {
-    // START 241 = 10 s, in the 100 BPM part of the grid.
+    // START 241 = 10 s, in the 100 BPM part of the grid; kept off the beat (no snapping) so the
+    // rests are measured from an arbitrary time.
     let beats = tempo_change_grid(60.0);
-    let (timeline, _) =
-        compile_celtic(&plan("START 241\nSTAMP: LeftLeg;\n^^STAMP^: LeftLeg;\nSTAMP: LeftLeg;\n"), &beats);
+    let settings = CompileSettings { snap_starts: false, ..Default::default() };
+    let dance = plan("START 241\nSTAMP: LeftLeg;\n^^STAMP^: LeftLeg;\nSTAMP: LeftLeg;\n");
+    let (timeline, _) = compile(&dance, &beats, &PrimitiveRegistry::celtic(), &settings);
     let [first, rested, last] = &timeline.moves[..] else { panic!("three moves") };
     assert_eq!(rested.slot_start_beat, first.slot_end_beat);
     assert_eq!(last.slot_start_beat, rested.slot_end_beat);
