@@ -59,6 +59,13 @@ fn draw_panel(
                 ui.monospace(&error.message);
             }
         }
+        if !errors.warnings.is_empty() {
+            ui.separator();
+            ui.colored_label(egui::Color32::from_rgb(230, 180, 60), "Script warnings");
+            for message in errors.warnings.iter().flat_map(|w| &w.messages) {
+                ui.monospace(message);
+            }
+        }
     });
     Ok(())
 }

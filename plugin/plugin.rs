@@ -28,6 +28,10 @@ pub struct MusicDancePlugin {
     pub latency: f64,
     /// Frames per second of `START f` frame numbers in scripts (the thesis used 24).
     pub start_frame_rate: f64,
+    /// Move each script's `START f` frame onto the song's nearest beat, since START is how a
+    /// script pins a part to the music (a frame more than 1/16 beat off is also warned
+    /// about in [`ScriptErrors`]). `false` keeps the thesis's exact frames.
+    pub snap_starts: bool,
     /// Which audio output to open.
     pub audio_output: AudioOutputMode,
     /// How songs without a `.beats.ron` are analysed ([`BeatSource::Auto`](crate::song::BeatSource::Auto)).
@@ -44,6 +48,7 @@ impl Default for MusicDancePlugin {
         Self {
             latency: 0.0,
             start_frame_rate: 24.0,
+            snap_starts: true,
             audio_output: AudioOutputMode::Auto,
             analysis: AnalysisSettings::default(),
             seed: 1,
@@ -58,6 +63,7 @@ impl Default for MusicDancePlugin {
 pub struct MusicDanceSettings {
     pub latency: f64,
     pub start_frame_rate: f64,
+    pub snap_starts: bool,
     pub analysis: AnalysisSettings,
     pub seed: u64,
 }
@@ -91,6 +97,7 @@ impl Plugin for MusicDancePlugin {
         app.insert_resource(MusicDanceSettings {
             latency: self.latency,
             start_frame_rate: self.start_frame_rate,
+            snap_starts: self.snap_starts,
             analysis: self.analysis.clone(),
             seed: self.seed,
         })

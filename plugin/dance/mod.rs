@@ -26,7 +26,7 @@ pub use script_assets::{
     StandaloneScriptLoader, Troupe, TroupeLoader,
 };
 pub(crate) use script_errors::collect_script_errors;
-pub use script_errors::{ScriptError, ScriptErrors};
+pub use script_errors::{ScriptError, ScriptErrors, ScriptWarning};
 pub use styles::DanceStyles;
 pub use timelines::{TimelineCache, TimelineKey};
 pub(crate) use timelines::{assign_timelines, forget_changed_scripts, timelines_may_change};

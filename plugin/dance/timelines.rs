@@ -8,10 +8,13 @@ use std::sync::Arc;
 use bevy::prelude::*;
 
 use super::props::attach_props;
-use super::{Choreography, DanceProps, DanceScript, DanceSource, DanceStyles, Dancer, GrooveScript, Troupe};
+use super::script_errors::ScriptWarning;
+use super::{
+    Choreography, DanceProps, DanceScript, DanceSource, DanceStyles, Dancer, GrooveScript, ScriptErrors, Troupe,
+};
 use crate::analysis::BeatMap;
 use crate::choreo::groove::SceneMotion;
-use crate::choreo::{CompileSettings, GrooveSettings, Timeline, compile, compile_groove};
+use crate::choreo::{CompileSettings, GrooveSettings, Timeline, compile, compile_groove, idle_warnings};
 use crate::plugin::MusicDanceSettings;
 use crate::script::{DancePlan, GroovePlan};
 use crate::song::{BeatSource, SongPlayer};
@@ -105,6 +108,8 @@ pub(crate) fn timelines_may_change(
 pub(crate) fn assign_timelines(
     mut commands: Commands,
     mut cache: ResMut<TimelineCache>,
+    mut errors: ResMut<ScriptErrors>,
+    server: Res<AssetServer>,
     settings: Res<MusicDanceSettings>,
     styles: Res<DanceStyles>,
     troupes: Res<Assets<Troupe>>,
@@ -156,9 +161,10 @@ pub(crate) fn assign_timelines(
                 dynamics: dancer.dynamics.unwrap_or(script_dynamics.0),
                 leg_length: dancer.leg_length,
                 offset_beats: dancer.offset_beats + script_dynamics.1,
+                snap_starts: settings.snap_starts,
                 ..default()
             };
-            let (timeline, warnings) = match plan {
+            let (timeline, mut warnings) = match plan {
                 Plan::Dance(plan) => compile(plan, beat_map, &styles.primitives, &compile_settings),
                 Plan::Groove(plan) => {
                     let groove_settings =
@@ -169,11 +175,25 @@ pub(crate) fn assign_timelines(
                     (groove.timeline, warnings)
                 }
             };
-            for warning in &warnings {
-                let place =
-                    warning.origin.first().map(|o| format!("{}:{}:{}: ", o.file, o.line, o.column)).unwrap_or_default();
-                warn!("{place}{}", warning.message);
+            warnings.extend(idle_warnings(&timeline, beat_map));
+            let (path, character) = match dancer.script {
+                DanceSource::Troupe { ref troupe, character } => (server.get_path(troupe.id()), Some(character)),
+                DanceSource::Dance(ref dance) => (server.get_path(dance.id()), None),
+                DanceSource::Groove(ref groove) => (server.get_path(groove.id()), None),
+            };
+            let who = character.map(|c| format!("character {c}: ")).unwrap_or_default();
+            let messages: Vec<String> = warnings
+                .iter()
+                .map(|w| {
+                    let place = w.origin.first().map(|o| format!("{}:{}:{}: ", o.file, o.line, o.column));
+                    format!("{}{who}{}", place.unwrap_or_default(), w.message)
+                })
+                .collect();
+            for message in &messages {
+                warn!("{message}");
             }
+            let path = path.map_or_else(|| "(a script added in code)".to_string(), |p| p.to_string());
+            errors.set_warnings(ScriptWarning { path, character, messages });
             let timeline = Arc::new(timeline);
             cache.timelines.insert(key.clone(), timeline.clone());
             timeline

@@ -7,4 +7,5 @@ mod clock;
 mod dancers;
 mod hot_reload;
 mod named_character;
+mod script_warnings;
 mod support;

@@ -11,11 +11,16 @@ pub const FRAME: f64 = 1.0 / 60.0;
 
 /// An app with the plugin on a silent output that follows the (manual) real time.
 pub fn app() -> App {
+    app_with(MusicDancePlugin::default())
+}
+
+/// [`app`] with the plugin configured as given (its output made silent).
+pub fn app_with(plugin: MusicDancePlugin) -> App {
     let mut app = App::new();
     app.add_plugins((
         MinimalPlugins,
         AssetPlugin { file_path: concat!(env!("CARGO_MANIFEST_DIR"), "/assets").into(), ..default() },
-        MusicDancePlugin { audio_output: AudioOutputMode::Silent, ..default() },
+        MusicDancePlugin { audio_output: AudioOutputMode::Silent, ..plugin },
     ))
     .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(FRAME)));
     app.finish();
