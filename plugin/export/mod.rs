@@ -11,6 +11,7 @@ pub mod body_mesh;
 pub mod body_shape;
 pub mod bvh;
 pub mod glb;
+pub mod measure;
 
 #[cfg(test)]
 mod tests;
@@ -20,3 +21,4 @@ pub use body_mesh::{BodyMesh, MeshPart, body_mesh};
 pub use body_shape::{BodyMaterial, BodyShape, ShapeKind, body_shapes};
 pub use bvh::write_bvh;
 pub use glb::{GlbError, write_glb};
+pub use measure::{DanceMeasures, measure};

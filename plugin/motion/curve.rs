@@ -50,6 +50,25 @@ pub fn jump(u: f32, height: f32, dip: f32) -> (f32, f32) {
     if section == 1.0 { (height * wave, height * wave) } else { (-dip * wave, 0.0) }
 }
 
+/// Where a Celtic hop takes off, as a fraction of its slot: a knee dip before, the flight after.
+pub const HOP_TAKE_OFF: f32 = 0.5;
+
+/// A Celtic hop: a knee dip to prepare, then the flight, landing at the end of the slot (the
+/// beat or half-beat: the foot strike is the accent the music asks for), where the next move's
+/// own dip absorbs it. The thesis's curve ([`jump`]) lands two thirds into the slot, a sixth of
+/// a beat before the grid. Returns `(body, feet)` offsets like [`jump`].
+pub fn hop(u: f32, height: f32, dip: f32) -> (f32, f32) {
+    let u = u.clamp(0.0, 1.0);
+    if u < HOP_TAKE_OFF {
+        let s = u / HOP_TAKE_OFF * PI;
+        (-dip * cos_within_half_pi(s - FRAC_PI_2), 0.0)
+    } else {
+        let s = (u - HOP_TAKE_OFF) / (1.0 - HOP_TAKE_OFF) * PI;
+        let wave = cos_within_half_pi(s - FRAC_PI_2);
+        (height * wave, height * wave)
+    }
+}
+
 /// `sin x` for `|x| ≤ π/2`: its Taylor series to x¹¹ (within 10⁻⁷ there). The curves
 /// only need sines of that range, and a polynomial costs a fraction of a library call
 /// with its range reduction; sampling evaluates several per dancer per frame.

@@ -7,7 +7,7 @@ use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 use super::controls::{FootControl, yaw_only};
-use super::curve::{Progress, jump, mix, sine_arc};
+use super::curve::{Progress, hop, jump, mix, sine_arc};
 
 /// One parametric segment of a control's motion.
 pub trait Motion {
@@ -222,9 +222,9 @@ impl Retime for FootMotion {
     }
 }
 
-/// A jump of the whole body (Hop, ShortHop, HopForward): the thesis's π..4π sine. The
-/// value is `(body, feet)`: the pelvis offset (dips before and after) and the offset of
-/// every foot (only the flight). Both are 0 outside the jump.
+/// A jump of the whole body (Celtic Hop, ShortHop, HopForward; hip-hop Jump). The value is
+/// `(body, feet)`: the pelvis offset (the knee dips) and the offset of every foot (only the
+/// flight). Both are 0 outside the jump.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JumpMotion {
     pub start: f64,
@@ -233,6 +233,16 @@ pub struct JumpMotion {
     pub height: f32,
     /// Depth of the knee dips, metres.
     pub dip: f32,
+    pub shape: JumpShape,
+}
+
+/// Where in its slot a jump flies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum JumpShape {
+    /// The thesis's π..4π sine ([`jump`]): dip, flight, dip, a third each.
+    Thesis,
+    /// Dip, then the flight, landing on the slot's end ([`hop`]).
+    LandsOnTheBeat,
 }
 
 impl Motion for JumpMotion {
@@ -244,7 +254,11 @@ impl Motion for JumpMotion {
         self.end
     }
     fn at(&self, t: f64) -> (f32, f32) {
-        jump(unit_time(t, self.start, self.end), self.height, self.dip)
+        let u = unit_time(t, self.start, self.end);
+        match self.shape {
+            JumpShape::Thesis => jump(u, self.height, self.dip),
+            JumpShape::LandsOnTheBeat => hop(u, self.height, self.dip),
+        }
     }
     fn last(&self) -> (f32, f32) {
         (0.0, 0.0)
@@ -353,10 +367,16 @@ mod tests {
     #[test]
     fn jump_is_zero_outside_and_scalars_ease() {
         let mut hops = Track::new((0.0, 0.0));
-        hops.push(JumpMotion { start: 1.0, end: 2.0, height: 0.3, dip: 0.05 });
+        hops.push(JumpMotion { start: 1.0, end: 2.0, height: 0.3, dip: 0.05, shape: JumpShape::Thesis });
         assert_eq!(hops.value(0.9), (0.0, 0.0));
         assert!((hops.value(1.5).1 - 0.3).abs() < 1e-5);
         assert_eq!(hops.value(2.0), (0.0, 0.0));
+        // A Celtic hop dips through the first half and is in the air until the slot's end.
+        let mut celtic = Track::new((0.0, 0.0));
+        celtic.push(JumpMotion { start: 1.0, end: 2.0, height: 0.3, dip: 0.05, shape: JumpShape::LandsOnTheBeat });
+        assert!((celtic.value(1.25).0 + 0.05).abs() < 1e-5 && celtic.value(1.25).1 == 0.0);
+        assert!((celtic.value(1.75).1 - 0.3).abs() < 1e-5);
+        assert!(celtic.value(1.99).1 > 0.0 && celtic.value(1.99).1 < 0.03);
         let s = ScalarMotion { start: 0.0, end: 2.0, from: 1.0, to: 3.0, path: Progress::EASE };
         assert!((s.at(1.0) - 2.0).abs() < 1e-5);
         assert_eq!(unit_time(5.0, 1.0, 1.0), 1.0);

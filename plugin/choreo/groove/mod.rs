@@ -38,7 +38,7 @@ use super::primitives::hiphop::{Flight, GrooveRegistry, MoveRequest, Performance
 use super::timeline::{TimedMove, Timeline};
 use crate::analysis::BeatMap;
 use crate::motion::offset::{OffsetMotion, PoseOffset, swing};
-use crate::motion::track::{FootKey, JumpMotion};
+use crate::motion::track::{FootKey, JumpMotion, JumpShape};
 use crate::motion::{BodyDims, ControlId, Controls, Side};
 use crate::script::{GrooveMove, GroovePlan, MusicAttribute, Pairing, PartRef};
 use crate::synth::Noise;
@@ -440,7 +440,13 @@ impl<'a> Compiler<'a> {
                 let msg = format!("JUMP on {}: the body is still in the air from another jump", mv.part);
                 self.warn(Some(format!("jump {} {key}", p.interval)), msg, mv, p.start);
             } else {
-                self.timeline.tracks.jumps.push(JumpMotion { start: p.start, end: p.end, height, dip });
+                self.timeline.tracks.jumps.push(JumpMotion {
+                    start: p.start,
+                    end: p.end,
+                    height,
+                    dip,
+                    shape: JumpShape::Thesis,
+                });
             }
         }
         if let Some(flight) = performance.flight {

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use crate::choreo::foot_state::FootState;
 use crate::motion::curve::Progress;
 use crate::motion::offset::OffsetTracks;
-use crate::motion::track::{FootKey, FootMotion, JumpMotion, ScalarMotion, Track};
+use crate::motion::track::{FootKey, FootMotion, JumpMotion, JumpShape, ScalarMotion, Track};
 use crate::motion::{BodyDims, FootControl, Side};
 use crate::script::TurnSpec;
 
@@ -133,7 +133,13 @@ impl MoveContext<'_> {
         if self.tracks.jumps.busy_until() > self.start + 1e-9 {
             return Err("overlaps a jump that is still in the air".to_string());
         }
-        self.tracks.jumps.push(JumpMotion { start: self.start, end: self.end, height, dip });
+        self.tracks.jumps.push(JumpMotion {
+            start: self.start,
+            end: self.end,
+            height,
+            dip,
+            shape: JumpShape::LandsOnTheBeat,
+        });
         Ok(())
     }
 

@@ -36,6 +36,11 @@ pub trait PrimitiveMotion: Send + Sync {
     fn carries_body(&self) -> bool {
         false
     }
+    /// Slides its leg's foot along the floor by design (a planted foot that moves is a fault
+    /// in every other move).
+    fn slides_foot(&self) -> bool {
+        false
+    }
     fn apply(&self, ctx: &mut MoveContext<'_>) -> Result<(), String>;
 }
 

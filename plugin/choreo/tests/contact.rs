@@ -8,8 +8,6 @@ use crate::choreo::TimedMove;
 use crate::choreo::primitives::celtic::TURN_OUT;
 use crate::motion::Side;
 
-/// Moves that slide a foot along the floor by design.
-const SLIDING_MOVES: [&str; 1] = ["SLIDEBEHINDSTEP"];
 /// Moves during which the upper body leaves the point between the feet (it turns about
 /// the front foot).
 const TURN_MOVES: [&str; 3] = ["TURNLIFT", "TURNPIVOT", "TURNLOWER"];
@@ -50,6 +48,8 @@ fn feet_are_on_the_floor_when_down_never_below_it_and_only_slide_by_design() {
 }
 
 fn feet_on_the_floor(timeline: &Timeline) {
+    let registry = PrimitiveRegistry::celtic();
+    let slides = |m: &TimedMove| registry.get(&m.name).is_some_and(|p| p.slides_foot());
     let mut anchors: [Option<(f64, Vec3)>; 2] = [None, None];
     let mut resting_checked = 0;
     for (t, c) in samples(timeline, STEP) {
@@ -67,7 +67,7 @@ fn feet_on_the_floor(timeline: &Timeline) {
                 *slot = None;
                 continue;
             }
-            let sliding = active(timeline, t).any(|m| m.leg == Some(side) && SLIDING_MOVES.contains(&m.name.as_str()));
+            let sliding = active(timeline, t).any(|m| m.leg == Some(side) && slides(m));
             match slot {
                 Some((since, anchor)) if !sliding => {
                     let drift = Vec3::new(p.x - anchor.x, 0.0, p.z - anchor.z).length();

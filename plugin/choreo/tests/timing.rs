@@ -135,7 +135,7 @@ fn bracketed_moves_run_together() {
     let wait = timeline.moves.iter().rfind(|m| m.name == "WAIT").expect("WAIT");
     assert_eq!(wait.slot_start_beat, lift.slot_end_beat, "the bracket takes no time of its own");
     // Mid-flight both happen: the standing foot is off the floor and the lifted leg still rising.
-    let mid = (hop.start + hop.end) / 2.0;
+    let mid = hop.start + (hop.end - hop.start) * f64::from(1.0 + crate::motion::curve::HOP_TAKE_OFF) / 2.0;
     let (before, now) = (timeline.sample(mid - 0.01), timeline.sample(mid));
     assert!(now.left_leg.position.y > 0.01);
     assert!(now.right_leg.position.y > before.right_leg.position.y);

@@ -1,8 +1,9 @@
-//! Jumps: Hop, ShortHop, HopForward (the thesis's Jump curve, eq. 4.3 over π..4π).
+//! Jumps: Hop, ShortHop, HopForward: a knee dip, then the flight, landing on the end of the
+//! slot so the feet strike the floor on the beat or half-beat ([`hop`](crate::motion::curve::hop)).
 
 use crate::choreo::primitives::MoveContext;
 use crate::motion::Side;
-use crate::motion::curve::Progress;
+use crate::motion::curve::{HOP_TAKE_OFF, Progress};
 use crate::motion::track::{FootKey, FootMotion};
 
 /// Hop apex per dynamics level, × leg length (thesis eq. 5.1: 0.6 × level).
@@ -12,7 +13,7 @@ pub const SHORT_HOP_PER_LEVEL: f32 = 0.025;
 /// HopForward apex and forward travel per level, × leg length.
 pub const HOP_FORWARD_HEIGHT_PER_LEVEL: f32 = 0.035;
 pub const HOP_FORWARD_DISTANCE_PER_LEVEL: f32 = 0.03;
-/// Knee dip before take-off and after landing, × leg length.
+/// Knee dip before take-off, × leg length.
 const DIP: f32 = 0.04;
 
 /// Hop: a jump on the spot, apex `HOP_PER_LEVEL × level`.
@@ -28,7 +29,7 @@ pub fn short_hop(ctx: &mut MoveContext<'_>) -> Result<(), String> {
 }
 
 /// HopForward: a hop that carries every foot not busy with another move forward during
-/// the flight (the middle third), so no foot slides on the floor.
+/// the flight, so no foot slides on the floor.
 pub fn hop_forward(ctx: &mut MoveContext<'_>) -> Result<(), String> {
     let l = ctx.dims.leg;
     let level = f32::from(ctx.level);
@@ -42,7 +43,7 @@ pub fn hop_forward(ctx: &mut MoveContext<'_>) -> Result<(), String> {
         let mut to: FootKey = from;
         to.control.position += shift;
         to.base += shift;
-        let flight = Progress::ease_within(1.0 / 3.0, 2.0 / 3.0);
+        let flight = Progress::ease_within(HOP_TAKE_OFF, 1.0);
         ctx.push_foot(side, FootMotion::new(ctx.start, ctx.end, from, to, flight));
     }
     Ok(())

@@ -30,8 +30,12 @@ type Apply = fn(&mut MoveContext<'_>) -> Result<(), String>;
 struct FnPrimitive {
     legs: LegRule,
     carries_body: bool,
+    slides_foot: bool,
     apply: Apply,
 }
+
+/// The primitives that slide their foot along the floor.
+const SLIDING: [&str; 1] = ["SLIDEBEHINDSTEP"];
 
 impl PrimitiveMotion for FnPrimitive {
     fn legs(&self) -> LegRule {
@@ -39,6 +43,9 @@ impl PrimitiveMotion for FnPrimitive {
     }
     fn carries_body(&self) -> bool {
         self.carries_body
+    }
+    fn slides_foot(&self) -> bool {
+        self.slides_foot
     }
     fn apply(&self, ctx: &mut MoveContext<'_>) -> Result<(), String> {
         (self.apply)(ctx)
@@ -79,7 +86,7 @@ pub fn register(registry: &mut PrimitiveRegistry) {
         ("TURNLOWER", Back, false, turn::turn_lower),
     ];
     for (name, legs, carries_body, apply) in table {
-        registry.register(name, FnPrimitive { legs, carries_body, apply });
+        registry.register(name, FnPrimitive { legs, carries_body, slides_foot: SLIDING.contains(&name), apply });
     }
 }
 
