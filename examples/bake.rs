@@ -10,18 +10,16 @@
 //! the skeleton, the built-in character's mesh skinned to it, and the animation). The beats
 //! come from `song.beats.ron` beside the song when there is one; else from `song.beats` (a
 //! beat list, with the song's loudness analysed for `DYNAMICS: on`); else the song is
-//! analysed. See docs/baking.md for axes, units and importing.
+//! analysed. See docs/baking.md for axes, units and importing; `dance_report` measures the
+//! same frames.
+
+#[path = "support/show.rs"]
+mod show;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use bevy_music_dance::analysis::{self, AnalysisSettings, BeatMap, parse_beat_list};
-use bevy_music_dance::audio::{Audio, decode_song};
-use bevy_music_dance::choreo::style::StyleRegistry;
-use bevy_music_dance::choreo::{CompileSettings, PrimitiveRegistry, compile_troupe};
 use bevy_music_dance::export::{bake, write_bvh, write_glb};
-use bevy_music_dance::script::{FsSource, ResolveOptions, resolve_troupe};
-
 const USAGE: &str = "usage: bake SHOW.troupe SONG [--out DIR] [--fps N] [--seconds S]
 
   SHOW.troupe   a master script (its MAPPING names the dances)
@@ -77,36 +75,13 @@ fn main() -> ExitCode {
 
 fn run() -> Result<(), String> {
     let args = parse_args(std::env::args().skip(1))?;
-    let song_name = args.song.display().to_string();
-    let bytes = std::fs::read(&args.song).map_err(|e| format!("cannot read {song_name}: {e}"))?;
-    let audio = decode_song(&bytes, &song_name).map_err(|e| e.to_string())?.audio;
-    let beats = beat_map(&args.song, &audio)?;
-    let duration = args.seconds.map_or(audio.duration(), |s| s.min(audio.duration()));
-    println!("{song_name}: {:.2} s, {} beats, {:.1} BPM", audio.duration(), beats.beats.len(), beats.tempo.bpm);
-
-    let troupe_name = args.troupe.display().to_string();
-    let text = std::fs::read_to_string(&args.troupe).map_err(|e| format!("cannot read {troupe_name}: {e}"))?;
-    let plan = resolve_troupe(&troupe_name, &text, &FsSource, &StyleRegistry::builtin(), ResolveOptions::default());
-    if !plan.diagnostics.is_empty() {
-        eprintln!("{}", plan.render_diagnostics());
-    }
-    if plan.has_errors() {
-        return Err(format!("{troupe_name} has errors; nothing written"));
-    }
-    let characters = compile_troupe(&plan.value, &beats, &PrimitiveRegistry::celtic(), &CompileSettings::default());
-    if characters.is_empty() {
-        return Err(format!("{troupe_name} has no CHARACTER; nothing written"));
-    }
-    for c in &characters {
-        for w in &c.warnings {
-            let place = w.origin.first().map(|o| format!("{}:{}:{}: ", o.file, o.line, o.column)).unwrap_or_default();
-            eprintln!("warning: character {}: {place}{}", c.id, w.message);
-        }
-    }
+    let show = show::load(&args.troupe, &args.song).map_err(|e| format!("{e}; nothing written"))?;
+    let duration = args.seconds.map_or(show.duration, |s| s.min(show.duration));
+    let characters = &show.characters;
 
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     let stem = args.troupe.file_stem().and_then(|s| s.to_str()).unwrap_or("troupe");
-    for c in &characters {
+    for c in characters {
         let clip = bake(&c.timeline, duration, args.fps).map_err(|e| format!("character {}: {e}", c.id))?;
         let name = format!("{stem}_character{}", c.id);
         let glb = write_glb(&clip, &name).map_err(|e| format!("{name}: {e}"))?;
@@ -122,27 +97,6 @@ fn run() -> Result<(), String> {
         write(&args.out.join(format!("{name}.glb")), &glb, &summary)?;
     }
     Ok(())
-}
-
-/// The song's beats: its `.beats.ron`, else its `.beats` list with analysed loudness, else
-/// the analysis.
-fn beat_map(song: &Path, audio: &Audio) -> Result<BeatMap, String> {
-    let analyse = || analysis::analyze(audio, &AnalysisSettings::default()).map_err(|e| format!("analysis: {e}"));
-    let ron_path = song.with_extension("beats.ron");
-    if let Ok(text) = std::fs::read_to_string(&ron_path) {
-        println!("beats from {}", ron_path.display());
-        return ron::from_str(&text).map_err(|e| format!("{} is not a beat map: {e}", ron_path.display()));
-    }
-    let list_path = song.with_extension("beats");
-    if let Ok(text) = std::fs::read_to_string(&list_path) {
-        let listed = parse_beat_list(&text).map_err(|e| format!("{}: {e}", list_path.display()))?;
-        let mut map = BeatMap::from_listed_beats(&listed, audio.duration());
-        map.dynamics = analyse()?.dynamics;
-        println!("beats from {}, loudness analysed", list_path.display());
-        return Ok(map);
-    }
-    println!("no {} or {}: analysing the song", ron_path.display(), list_path.display());
-    analyse()
 }
 
 fn write(path: &Path, bytes: &[u8], summary: &str) -> Result<(), String> {

@@ -50,6 +50,11 @@ pub struct DanceMeasures {
     pub lowest_foot: f32,
     /// The most a knee bent backwards, radians (0: never).
     pub backward_knee: f32,
+    /// The farthest the dancer's root went from where it stood at the start, metres (floor
+    /// plane), and how far from it the dance ends: how much stage a dance needs, and whether
+    /// the dancer comes back to its place.
+    pub farthest_travel: f32,
+    pub end_travel: f32,
     /// Spans longer than a bar where the song has beats and the dancer no move.
     pub idle: Vec<IdleSpan>,
 }
@@ -123,6 +128,7 @@ pub fn measure(
         let [_, knee, ankle, toes] = JointId::leg(side);
         let mut lifted = false;
         let mut anchor: Option<Vec3> = None;
+        let mut slid = false;
         for f in 0..frames {
             let t = clip.time(f);
             let ball = at(f, toes);
@@ -139,16 +145,24 @@ pub fn measure(
                     strikes_on_grid += 1;
                 }
             }
+            // A slide runs to its end between two frames: the frame after it anchors anew.
             let sliding = active(timeline, t).any(|m| m.leg == Some(side) && slides(m));
             match anchor {
-                Some(spot) if ball.y <= PLANTED && !sliding => {
+                Some(spot) if ball.y <= PLANTED && !sliding && !slid => {
                     planted_drift = planted_drift.max(Vec3::new(ball.x - spot.x, 0.0, ball.z - spot.z).length());
                 }
                 _ => anchor = (ball.y <= PLANTED).then_some(ball),
             }
+            slid = sliding;
         }
     }
 
+    let home = at(0, JointId::Root);
+    let away = |f: usize| {
+        let p = at(f, JointId::Root);
+        Vec3::new(p.x - home.x, 0.0, p.z - home.z).length()
+    };
+    let farthest_travel = (0..frames).map(away).fold(0.0, f32::max);
     let busy = timeline.moves.iter().map(|m| (m.slot_start_beat, m.slot_end_beat));
     DanceMeasures {
         beats: times.len(),
@@ -159,6 +173,8 @@ pub fn measure(
         planted_drift,
         lowest_foot: if lowest_foot.is_finite() { lowest_foot } else { 0.0 },
         backward_knee,
+        farthest_travel,
+        end_travel: away(frames - 1),
         idle: idle_spans(busy, beats),
     }
 }

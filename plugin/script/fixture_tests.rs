@@ -219,12 +219,18 @@ fn the_demo_troupe_resolves_and_the_lead_keeps_time_with_the_line() {
     assert_eq!(c.len(), 4);
     assert_eq!(c[1].dance, c[2].dance, "the line shares one dance");
     assert_eq!((c[2].dynamics, c[3].offset_beats), (false, 2.0));
-    // 120 BPM: START 505 (21 s) is beat 42, after the first segment's 32.5 beats.
+    // Every part is pinned to a bar: the count-in (2 bars), four sections of 8 bars, the final
+    // downbeat, each filling its bars exactly.
     let spans = |i: usize| spans(&c[i].dance);
     let report = sync_report(&[spans(0), spans(1)]);
     assert!(report.rows.iter().all(|r| r.in_sync), "{report:?}");
-    assert_eq!(c[0].dance.segments[0].length, 32.5);
-    assert_eq!(c[0].dance.segments[1].length, 28.0);
+    for dance in [&c[0].dance, &c[1].dance] {
+        let starts: Vec<Option<StartPoint>> = dance.segments.iter().map(|s| s.start).collect();
+        let bars = [1, 3, 11, 19, 27, 35].map(|b| Some(StartPoint::Bar(b)));
+        assert_eq!(starts, bars, "{}", dance.file);
+        let lengths: Vec<f64> = dance.segments.iter().map(|s| s.length).collect();
+        assert_eq!(lengths, [8.0, 32.0, 32.0, 32.0, 32.0, 1.0], "{}", dance.file);
+    }
 }
 
 #[test]
