@@ -4,6 +4,7 @@
 mod bvh_file;
 mod bvh_reader;
 mod glb_file;
+mod reel_measures;
 mod validator;
 
 use std::sync::OnceLock;
@@ -25,6 +26,8 @@ pub struct Dancer {
 pub struct Show {
     /// The song's length, seconds.
     pub duration: f64,
+    /// Its true beats.
+    pub beats: BeatMap,
     pub fps: f64,
     pub dancers: Vec<Dancer>,
 }
@@ -55,6 +58,6 @@ pub fn reel() -> &'static Show {
                 Dancer { id: c.id, timeline: c.timeline, clip }
             })
             .collect();
-        Show { duration, fps, dancers }
+        Show { duration, beats, fps, dancers }
     })
 }
