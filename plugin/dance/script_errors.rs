@@ -2,10 +2,10 @@
 //! script against its song found, for the game and the panel to show. The asset server logs
 //! each failure too; a failed reload leaves the last good version of the script playing.
 
-use bevy::asset::AssetLoadFailedEvent;
+use bevy::asset::{AssetLoadFailedEvent, UntypedAssetId};
 use bevy::prelude::*;
 
-use super::{DanceScript, Troupe};
+use super::{DanceScript, GrooveScript, Troupe};
 
 /// Scripts whose latest load failed, with the rendered, located errors, and the warnings of
 /// the dances compiled from scripts that loaded.
@@ -57,31 +57,42 @@ impl ScriptErrors {
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn collect_script_errors(
     mut errors: ResMut<ScriptErrors>,
     server: Res<AssetServer>,
     mut failed_troupes: MessageReader<AssetLoadFailedEvent<Troupe>>,
     mut failed_dances: MessageReader<AssetLoadFailedEvent<DanceScript>>,
+    mut failed_grooves: MessageReader<AssetLoadFailedEvent<GrooveScript>>,
     mut troupes: MessageReader<AssetEvent<Troupe>>,
     mut dances: MessageReader<AssetEvent<DanceScript>>,
+    mut grooves: MessageReader<AssetEvent<GrooveScript>>,
 ) {
-    let loaded = troupes
+    let path_of = |id: UntypedAssetId| server.get_path(id);
+    let loaded: Vec<String> = troupes
         .read()
-        .filter_map(|e| match e {
-            AssetEvent::Added { id } | AssetEvent::Modified { id } => server.get_path(*id),
-            _ => None,
-        })
-        .chain(dances.read().filter_map(|e| match e {
-            AssetEvent::Added { id } | AssetEvent::Modified { id } => server.get_path(*id),
-            _ => None,
-        }));
+        .filter_map(|e| loaded_id(e).and_then(|id| path_of(id.untyped())))
+        .chain(dances.read().filter_map(|e| loaded_id(e).and_then(|id| path_of(id.untyped()))))
+        .chain(grooves.read().filter_map(|e| loaded_id(e).and_then(|id| path_of(id.untyped()))))
+        .map(|path| path.to_string())
+        .collect();
     for path in loaded {
-        errors.clear(&path.to_string());
+        errors.clear(&path);
     }
-    for failure in failed_troupes.read() {
-        errors.set(failure.path.to_string(), failure.error.to_string());
+    let failed = failed_troupes
+        .read()
+        .map(|f| (f.path.to_string(), f.error.to_string()))
+        .chain(failed_dances.read().map(|f| (f.path.to_string(), f.error.to_string())))
+        .chain(failed_grooves.read().map(|f| (f.path.to_string(), f.error.to_string())));
+    for (path, message) in failed.collect::<Vec<_>>() {
+        errors.set(path, message);
     }
-    for failure in failed_dances.read() {
-        errors.set(failure.path.to_string(), failure.error.to_string());
+}
+
+/// The asset an event says has (re)loaded.
+fn loaded_id<A: Asset>(event: &AssetEvent<A>) -> Option<AssetId<A>> {
+    match event {
+        AssetEvent::Added { id } | AssetEvent::Modified { id } => Some(*id),
+        _ => None,
     }
 }

@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
-use bevy_music_dance::dance::ScriptErrors;
+use bevy_music_dance::dance::{GrooveScript, ScriptErrors};
 use bevy_music_dance::prelude::*;
 
 use crate::support::{FRAME, wait_until};
@@ -92,5 +92,19 @@ fn an_edited_script_changes_the_dance_at_the_next_move_boundary_and_a_broken_one
         app.update();
     }
     assert!(Arc::ptr_eq(&timeline(&app, dancer).unwrap(), &edited));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn errors_in_a_groove_script_reach_script_errors() {
+    let dir = asset_folder().join("groove");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("bad.groove"), "START BAR 1 STRONG_BEAT HEADBOBB: HeadCtrl;\n").unwrap();
+    let mut app = watching_app(&dir);
+    let _groove: Handle<GrooveScript> = app.world().resource::<AssetServer>().load("bad.groove");
+    wait_until(&mut app, |app| !app.world().resource::<ScriptErrors>().errors.is_empty());
+    let errors = app.world().resource::<ScriptErrors>().errors.clone();
+    assert!(errors[0].path.ends_with("bad.groove"), "{errors:?}");
+    assert!(errors[0].message.contains("HEADBOBB") && errors[0].message.contains("bad.groove:1:25"), "{errors:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
