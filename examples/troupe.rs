@@ -42,7 +42,7 @@ fn setup(mut commands: Commands, assets: Res<AssetServer>) {
     for (row, (character, rgb)) in GROUPS.into_iter().enumerate() {
         for column in 0..4 {
             let x = (column as f32 - 1.5) * 1.6;
-            let z = (1.5 - row as f32) * 1.8;
+            let z = (1.5 - row as f32) * 2.0;
             commands.spawn((
                 Dancer::character(troupe.clone(), character),
                 support::look(rgb),
@@ -56,5 +56,6 @@ fn setup(mut commands: Commands, assets: Res<AssetServer>) {
 #[cfg(feature = "render")]
 fn stage(mut commands: Commands, mut meshes: ResMut<Assets<Mesh>>, mut materials: ResMut<Assets<StandardMaterial>>) {
     support::stage::lit_floor(&mut commands, &mut meshes, &mut materials, Vec2::new(24.0, 20.0));
-    commands.spawn(support::stage::camera(Vec3::new(0.0, 3.0, 8.2), Vec3::new(0.0, 0.7, 0.0)));
+    // Far enough back for the lead's travel towards the camera in the A sections.
+    commands.spawn(support::stage::camera(Vec3::new(0.0, 3.6, 10.6), Vec3::new(0.0, 0.5, 0.0)));
 }
