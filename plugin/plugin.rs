@@ -152,6 +152,7 @@ impl Plugin for MusicDancePlugin {
                     dance::hold_dancers,
                     dance::advance_dancers,
                     dance::advance_props,
+                    dance::forget_unused_timelines,
                 )
                     .chain()
                     .in_set(MusicDanceSystems::Choreography),

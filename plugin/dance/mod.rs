@@ -29,4 +29,4 @@ pub(crate) use script_errors::collect_script_errors;
 pub use script_errors::{ScriptError, ScriptErrors, ScriptWarning};
 pub use styles::DanceStyles;
 pub use timelines::{TimelineCache, TimelineKey};
-pub(crate) use timelines::{assign_timelines, forget_changed_scripts, timelines_may_change};
+pub(crate) use timelines::{assign_timelines, forget_changed_scripts, forget_unused_timelines, timelines_may_change};

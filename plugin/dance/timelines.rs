@@ -43,7 +43,7 @@ enum Plan<'a> {
     Groove(&'a GroovePlan),
 }
 
-/// Compiled timelines by what they were compiled from.
+/// Compiled timelines by what they were compiled from, kept while a dancer uses them.
 #[derive(Resource, Default)]
 pub struct TimelineCache {
     timelines: HashMap<TimelineKey, Arc<Timeline>>,
@@ -212,4 +212,16 @@ pub(crate) fn assign_timelines(
         }
         choreography.key = Some(key);
     }
+}
+
+/// Drops the timelines no dancer dances any more or takes at its next move boundary (the
+/// cache holds the only `Arc`): a game that changes songs and scripts for hours keeps no more
+/// than its dancers use. A few map entries a frame; allocates nothing.
+pub(crate) fn forget_unused_timelines(mut cache: ResMut<TimelineCache>) {
+    if cache.timelines.values().all(|timeline| Arc::strong_count(timeline) > 1) {
+        return;
+    }
+    cache.timelines.retain(|_, timeline| Arc::strong_count(timeline) > 1);
+    let TimelineCache { timelines, scenes } = &mut *cache;
+    scenes.retain(|key, _| timelines.contains_key(key));
 }

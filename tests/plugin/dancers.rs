@@ -134,9 +134,17 @@ fn joints_carry_the_solved_pose() {
     let pose = app.world().get::<DancerPose>(dancers[0]).unwrap().0.clone();
     assert_eq!(rig.joints.len(), rig.rig.skeleton().joints.len());
     assert_eq!(pose.len(), rig.joints.len());
-    for (joint, local) in rig.joints.iter().zip(&pose) {
+    // Against an independent solve of the dance at the dancer's time: full transforms, so a
+    // pose that lost its IK rotations (most translations are fixed rest offsets) fails.
+    let choreography = app.world().get::<Choreography>(dancers[0]).unwrap();
+    let expected = rig.rig.solve(&choreography.timeline().unwrap().sample(choreography.time()));
+    assert!(expected.local.iter().any(|l| l.rotation.to_array()[3].abs() < 0.999), "some joint is bent");
+    for ((joint, local), want) in rig.joints.iter().zip(&pose).zip(&expected.local) {
         let transform = app.world().get::<Transform>(*joint).unwrap();
-        assert!((transform.translation - Vec3::from_array(local.translation.to_array())).length() < 1e-6);
+        assert_eq!(local, want);
+        assert!((transform.translation - Vec3::from_array(want.translation.to_array())).length() < 1e-6);
+        let rotation = Quat::from_array(want.rotation.to_array());
+        assert!(transform.rotation.angle_between(rotation) < 1e-4, "{transform:?} vs {want:?}");
     }
     let names: Vec<String> = rig.joints.iter().map(|&j| app.world().get::<Name>(j).unwrap().to_string()).collect();
     assert_eq!(names.len(), rig.rig.skeleton().joints.len());
@@ -254,4 +262,26 @@ fn a_dancer_on_hold_is_the_game_s_until_released() {
             assert!(start > before - 1e-9 && start <= now, "missed move {start} reported at {now}");
         }
     }
+}
+
+#[test]
+fn the_timeline_cache_keeps_only_what_dancers_still_dance() {
+    let mut app = app();
+    spawn_reel_with_true_beats(&mut app);
+    let troupe: Handle<Troupe> = app.world().resource::<AssetServer>().load("troupes/reel.troupe");
+    let dancer = app.world_mut().spawn(Dancer::character(troupe.clone(), 1)).id();
+    let cached = |app: &App| app.world().resource::<bevy_music_dance::dance::TimelineCache>().len();
+    let first = |app: &App| app.world().get::<Choreography>(dancer).unwrap().timeline().cloned();
+    wait_until(&mut app, |app| first(app).is_some());
+    let lead = first(&app).unwrap();
+    // Each switch of the dancer's part compiles a new timeline; the old ones go once the
+    // dancer has taken the new one.
+    for character in [2, 3, 4, 1] {
+        let before = first(&app).unwrap();
+        app.world_mut().entity_mut(dancer).insert(Dancer::character(troupe.clone(), character));
+        wait_until(&mut app, |app| first(app).is_some_and(|t| !std::sync::Arc::ptr_eq(&t, &before)));
+        app.update();
+        assert_eq!(cached(&app), 1, "after switching to character {character}");
+    }
+    assert!(!std::sync::Arc::ptr_eq(&first(&app).unwrap(), &lead), "character 1 compiled anew");
 }
