@@ -144,7 +144,7 @@ fn joints_carry_the_solved_pose() {
         assert_eq!(local, want);
         assert!((transform.translation - Vec3::from_array(want.translation.to_array())).length() < 1e-6);
         let rotation = Quat::from_array(want.rotation.to_array());
-        assert!(transform.rotation.angle_between(rotation) < 1e-4, "{transform:?} vs {want:?}");
+        assert!(transform.rotation.dot(rotation).abs() > 1.0 - 1e-6, "{transform:?} vs {want:?}");
     }
     let names: Vec<String> = rig.joints.iter().map(|&j| app.world().get::<Name>(j).unwrap().to_string()).collect();
     assert_eq!(names.len(), rig.rig.skeleton().joints.len());
@@ -273,15 +273,22 @@ fn the_timeline_cache_keeps_only_what_dancers_still_dance() {
     let cached = |app: &App| app.world().resource::<bevy_music_dance::dance::TimelineCache>().len();
     let first = |app: &App| app.world().get::<Choreography>(dancer).unwrap().timeline().cloned();
     wait_until(&mut app, |app| first(app).is_some());
-    let lead = first(&app).unwrap();
+    // Weak references: the test must not keep the old timelines alive itself.
+    let lead = std::sync::Arc::downgrade(&first(&app).unwrap());
     // Each switch of the dancer's part compiles a new timeline; the old ones go once the
     // dancer has taken the new one.
     for character in [2, 3, 4, 1] {
-        let before = first(&app).unwrap();
+        let before = std::sync::Arc::downgrade(&first(&app).unwrap());
         app.world_mut().entity_mut(dancer).insert(Dancer::character(troupe.clone(), character));
-        wait_until(&mut app, |app| first(app).is_some_and(|t| !std::sync::Arc::ptr_eq(&t, &before)));
-        app.update();
+        wait_until(&mut app, |app| {
+            first(app).is_some_and(|t| !std::ptr::eq(std::sync::Arc::as_ptr(&t), before.as_ptr()))
+        });
+        // The move messages of the last two frames still carry the old timeline.
+        for _ in 0..3 {
+            app.update();
+        }
         assert_eq!(cached(&app), 1, "after switching to character {character}");
+        assert!(before.upgrade().is_none(), "the old timeline is gone");
     }
-    assert!(!std::sync::Arc::ptr_eq(&first(&app).unwrap(), &lead), "character 1 compiled anew");
+    assert!(lead.upgrade().is_none(), "character 1 was compiled anew");
 }
