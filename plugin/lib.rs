@@ -37,7 +37,7 @@ pub mod prelude {
     pub use crate::choreo::FootState;
     pub use crate::dance::{
         BeatMessage, Choreography, DanceOnHold, DanceScript, DanceSource, DanceStyles, Dancer, DancerControls,
-        DancerPose, DynamicsMessage, MoveEnded, MoveStart, MoveStarted, Troupe,
+        DancerPose, DynamicsMessage, MoveEnded, MoveStart, MoveStarted, MusicDanceAppExt, Troupe,
     };
     pub use crate::song::{
         AudioOutputMode, BeatMapReady, BeatSource, Song, SongClock, SongFinished, SongPlayback, SongPlayer, SongState,

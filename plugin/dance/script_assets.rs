@@ -5,7 +5,7 @@
 //! reload that keeps the last good version playing.
 
 use std::marker::PhantomData;
-use std::sync::Arc;
+use std::sync::{Arc, RwLock};
 
 use bevy::asset::io::Reader;
 use bevy::asset::{AssetLoader, LoadContext};
@@ -55,7 +55,15 @@ pub enum ScriptLoadError {
 /// Loads `.troupe` master scripts.
 #[derive(TypePath)]
 pub struct TroupeLoader {
-    styles: Arc<StyleRegistry>,
+    styles: SharedStyles,
+}
+
+/// The app's style registry, read at each load (see [`DanceStyles`]).
+type SharedStyles = Arc<RwLock<Arc<StyleRegistry>>>;
+
+/// The styles as they are at this load.
+fn current(styles: &SharedStyles) -> Arc<StyleRegistry> {
+    styles.read().unwrap_or_else(|poisoned| poisoned.into_inner()).clone()
 }
 
 /// A script that resolves on its own, with no other files: `.dance` and `.groove`.
@@ -98,7 +106,7 @@ impl StandaloneScript for GrooveScript {
 /// Loads one kind of [`StandaloneScript`].
 #[derive(TypePath)]
 pub struct StandaloneScriptLoader<S: StandaloneScript> {
-    styles: Arc<StyleRegistry>,
+    styles: SharedStyles,
     kind: PhantomData<fn() -> S>,
 }
 
@@ -109,13 +117,13 @@ pub type GrooveScriptLoader = StandaloneScriptLoader<GrooveScript>;
 
 impl<S: StandaloneScript> FromWorld for StandaloneScriptLoader<S> {
     fn from_world(world: &mut World) -> Self {
-        Self { styles: world.resource::<DanceStyles>().styles.clone(), kind: PhantomData }
+        Self { styles: world.resource::<DanceStyles>().shared(), kind: PhantomData }
     }
 }
 
 impl FromWorld for TroupeLoader {
     fn from_world(world: &mut World) -> Self {
-        Self { styles: world.resource::<DanceStyles>().styles.clone() }
+        Self { styles: world.resource::<DanceStyles>().shared() }
     }
 }
 
@@ -171,7 +179,7 @@ impl AssetLoader for TroupeLoader {
                 }
             }
         }
-        let resolved = resolve_troupe(&file, &text, &files, &self.styles, ResolveOptions::default());
+        let resolved = resolve_troupe(&file, &text, &files, &current(&self.styles), ResolveOptions::default());
         let (plan, warnings) = accept(&file, resolved)?;
         Ok(Troupe { plan, warnings })
     }
@@ -188,7 +196,7 @@ impl<S: StandaloneScript> AssetLoader for StandaloneScriptLoader<S> {
 
     async fn load(&self, reader: &mut dyn Reader, _: &(), context: &mut LoadContext<'_>) -> Result<S, Self::Error> {
         let (file, text) = read_script(reader, context).await?;
-        let (plan, warnings) = accept(&file, S::resolve(&file, &text, &self.styles))?;
+        let (plan, warnings) = accept(&file, S::resolve(&file, &text, &current(&self.styles)))?;
         Ok(S::new(plan, warnings))
     }
 

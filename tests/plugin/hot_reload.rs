@@ -6,6 +6,8 @@ use std::time::Duration;
 
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
+use bevy_music_dance::choreo::style::StyleCatalog;
+use bevy_music_dance::choreo::{LegRule, MoveContext, PrimitiveMotion};
 use bevy_music_dance::dance::{GrooveScript, ScriptErrors};
 use bevy_music_dance::prelude::*;
 
@@ -14,9 +16,10 @@ use crate::support::{FRAME, wait_until};
 const TROUPE: &str = "CHARACTER 1 LEFTLEG: LeftLegCtrl, RIGHTLEG: RightLegCtrl, UPPERBODY: upperBodyGroup,\n\
                       LOCATOR: Locator, DYNAMICS: on;\nMAPPING CHARACTER 1: steps;\n";
 
-/// A fresh asset folder with the bundled song and a one-character troupe.
-fn asset_folder() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("bevy_music_dance-hot-reload-{}", std::process::id()));
+/// A fresh asset folder of the test `name` (tests run in parallel: each has its own) with the
+/// bundled song and a one-character troupe.
+fn asset_folder(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("bevy_music_dance-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/music/reel.wav"), dir.join("reel.wav")).unwrap();
     std::fs::write(dir.join("show.troupe"), TROUPE).unwrap();
@@ -47,7 +50,7 @@ fn timeline(app: &App, dancer: Entity) -> Option<Arc<bevy_music_dance::choreo::T
 
 #[test]
 fn an_edited_script_changes_the_dance_at_the_next_move_boundary_and_a_broken_one_keeps_it() {
-    let dir = asset_folder();
+    let dir = asset_folder("hot-reload");
     let mut app = watching_app(&dir);
     let server = app.world().resource::<AssetServer>().clone();
     let tempo = BeatSource::Tempo { bpm: 118.0, first_beat: 0.5, beats_per_bar: 4 };
@@ -97,8 +100,7 @@ fn an_edited_script_changes_the_dance_at_the_next_move_boundary_and_a_broken_one
 
 #[test]
 fn errors_in_a_groove_script_reach_script_errors() {
-    let dir = asset_folder().join("groove");
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = asset_folder("groove-errors");
     std::fs::write(dir.join("bad.groove"), "START BAR 1 STRONG_BEAT HEADBOBB: HeadCtrl;\n").unwrap();
     let mut app = watching_app(&dir);
     let _groove: Handle<GrooveScript> = app.world().resource::<AssetServer>().load("bad.groove");
@@ -106,5 +108,44 @@ fn errors_in_a_groove_script_reach_script_errors() {
     let errors = app.world().resource::<ScriptErrors>().errors.clone();
     assert!(errors[0].path.ends_with("bad.groove"), "{errors:?}");
     assert!(errors[0].message.contains("HEADBOBB") && errors[0].message.contains("bad.groove:1:25"), "{errors:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A stepping box of the third style: a small hop, so the dance shows on the body.
+struct BoxStep;
+
+impl PrimitiveMotion for BoxStep {
+    fn legs(&self) -> LegRule {
+        LegRule::Body
+    }
+    fn apply(&self, ctx: &mut MoveContext<'_>) -> Result<(), String> {
+        let leg = ctx.dims.leg;
+        ctx.jump(0.02 * leg, 0.02 * leg)
+    }
+}
+
+#[test]
+fn a_third_style_added_to_the_app_is_known_to_the_loaders_and_the_compiler() {
+    let dir = asset_folder("third-style");
+    std::fs::write(dir.join("waltz.troupe"), "CHARACTER 1 STYLE: waltz;\nMAPPING CHARACTER 1: boxes;\n").unwrap();
+    std::fs::write(dir.join("boxes.dance"), "START BAR 1\nBOX 8;\n").unwrap();
+    let mut app = watching_app(&dir);
+    // After the plugin is built: the loaders must see it all the same.
+    let waltz = "(name: \"waltz\", body_parts: [\"LeftLeg\", \"RightLeg\"], \
+                 primitives: [(name: \"BOX\", beats: 1.0, parts: None, description: \"a box step\")], routines: [])";
+    app.add_dance_style(StyleCatalog::from_ron(waltz).unwrap(), [("BOX", BoxStep)]);
+    let server = app.world().resource::<AssetServer>().clone();
+    let tempo = BeatSource::Tempo { bpm: 118.0, first_beat: 0.5, beats_per_bar: 4 };
+    app.world_mut().spawn(SongPlayer::new(server.load("reel.wav")).with_beats(tempo));
+    let dancer = app.world_mut().spawn(Dancer::character(server.load("waltz.troupe"), 1)).id();
+    wait_until(&mut app, |app| {
+        timeline(app, dancer).is_some() || !app.world().resource::<ScriptErrors>().errors.is_empty()
+    });
+    let errors = &app.world().resource::<ScriptErrors>().errors;
+    assert!(errors.is_empty(), "{errors:?}");
+    let timeline = timeline(&app, dancer).unwrap();
+    let boxes: Vec<_> = timeline.moves.iter().filter(|m| m.name == "BOX" && m.performed).collect();
+    assert_eq!(boxes.len(), 8);
+    assert!((boxes[1].start_beat - boxes[0].start_beat - 1.0).abs() < 1e-9, "a BOX takes one beat");
     let _ = std::fs::remove_dir_all(&dir);
 }
