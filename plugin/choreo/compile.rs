@@ -226,8 +226,11 @@ fn place_segments<'a>(
     let offset = if settings.offset_beats.is_finite() { settings.offset_beats } else { 0.0 };
     let (placed, diagnostics) = script::place_segments(plan, &settings.start_grid(beats));
     for d in diagnostics {
-        let at = placed.first().map_or(0.0, |p| p.start) + offset;
-        warnings.push(Warning { message: d.message.clone(), origin: vec![d.location()], beat: at });
+        // Each is about a START: it happens where that segment begins.
+        let location = d.location();
+        let segment = plan.segments.iter().position(|s| s.origin.as_ref() == Some(&location));
+        let beat = segment.and_then(|i| placed.get(i)).map_or(0.0, |p| p.start) + offset;
+        warnings.push(Warning { message: d.message, origin: vec![location], beat });
     }
     let mut pending: Vec<Pending<'a>> = Vec::new();
     for (segment, (seg, at)) in plan.segments.iter().zip(&placed).enumerate() {
@@ -270,11 +273,7 @@ pub fn idle_warnings(timeline: &Timeline, beats: &BeatMap) -> Vec<Warning> {
     spans
         .into_iter()
         .map(|span| {
-            let before = moves
-                .iter()
-                .filter(|m| m.slot_end_beat <= span.start + 1e-6)
-                .max_by(|a, b| a.slot_end_beat.total_cmp(&b.slot_end_beat));
-            let near = before.or_else(|| moves.iter().find(|m| m.slot_start_beat >= span.end - 1e-6));
+            let near = span.neighbour(moves, |m| (m.slot_start_beat, m.slot_end_beat));
             Warning {
                 message: format!("the dancer {}", span.describe(beats)),
                 origin: near.map(|m| m.origin.clone()).unwrap_or_default(),

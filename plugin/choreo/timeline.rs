@@ -135,6 +135,12 @@ impl Timeline {
         self.moves.iter().map(|m| m.end.max(m.slot_end)).fold(0.0, f64::max)
     }
 
+    /// The performed moves whose motion (rests excluded) runs at `t`.
+    pub fn running_at(&self, t: f64) -> impl Iterator<Item = &TimedMove> {
+        let until = self.moves.partition_point(|m| m.start <= t);
+        self.moves[..until].iter().filter(move |m| m.performed && m.end >= t)
+    }
+
     /// The index of the latest move that has started by `t`.
     pub fn move_index_at(&self, t: f64) -> Option<usize> {
         self.moves.partition_point(|m| m.start <= t).checked_sub(1)

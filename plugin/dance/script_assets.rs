@@ -5,13 +5,13 @@
 //! reload that keeps the last good version playing.
 
 use std::marker::PhantomData;
-use std::sync::{Arc, RwLock};
 
 use bevy::asset::io::Reader;
 use bevy::asset::{AssetLoader, LoadContext};
 use bevy::prelude::*;
 
 use super::DanceStyles;
+use super::styles::SharedStyles;
 use crate::asset_file::{AssetReadError, read_asset_file};
 use crate::choreo::style::{StyleCatalog, StyleRegistry};
 use crate::script::{
@@ -56,14 +56,6 @@ pub enum ScriptLoadError {
 #[derive(TypePath)]
 pub struct TroupeLoader {
     styles: SharedStyles,
-}
-
-/// The app's style registry, read at each load (see [`DanceStyles`]).
-type SharedStyles = Arc<RwLock<Arc<StyleRegistry>>>;
-
-/// The styles as they are at this load.
-fn current(styles: &SharedStyles) -> Arc<StyleRegistry> {
-    styles.read().unwrap_or_else(|poisoned| poisoned.into_inner()).clone()
 }
 
 /// A script that resolves on its own, with no other files: `.dance` and `.groove`.
@@ -179,7 +171,7 @@ impl AssetLoader for TroupeLoader {
                 }
             }
         }
-        let resolved = resolve_troupe(&file, &text, &files, &current(&self.styles), ResolveOptions::default());
+        let resolved = resolve_troupe(&file, &text, &files, &self.styles.current(), ResolveOptions::default());
         let (plan, warnings) = accept(&file, resolved)?;
         Ok(Troupe { plan, warnings })
     }
@@ -196,7 +188,7 @@ impl<S: StandaloneScript> AssetLoader for StandaloneScriptLoader<S> {
 
     async fn load(&self, reader: &mut dyn Reader, _: &(), context: &mut LoadContext<'_>) -> Result<S, Self::Error> {
         let (file, text) = read_script(reader, context).await?;
-        let (plan, warnings) = accept(&file, S::resolve(&file, &text, &current(&self.styles)))?;
+        let (plan, warnings) = accept(&file, S::resolve(&file, &text, &self.styles.current()))?;
         Ok(S::new(plan, warnings))
     }
 

@@ -15,9 +15,7 @@ use crate::choreo::{PrimitiveMotion, PrimitiveRegistry};
 /// (names, timing, routines) and the motion of each new primitive.
 #[derive(Resource, Clone)]
 pub struct DanceStyles {
-    /// Shared with the script loaders, which read the registry at each load, so a style
-    /// registered after the plugin is built is known to every later load.
-    styles: Arc<RwLock<Arc<StyleRegistry>>>,
+    styles: SharedStyles,
     pub primitives: Arc<PrimitiveRegistry>,
     /// The hip-hop system's primitives (mapped onto beats by `.groove` scripts).
     pub grooves: Arc<GrooveRegistry>,
@@ -26,7 +24,7 @@ pub struct DanceStyles {
 impl Default for DanceStyles {
     fn default() -> Self {
         Self {
-            styles: Arc::new(RwLock::new(Arc::new(StyleRegistry::builtin()))),
+            styles: SharedStyles(Arc::new(RwLock::new(Arc::new(StyleRegistry::builtin())))),
             primitives: Arc::new(PrimitiveRegistry::celtic()),
             grooves: Arc::new(GrooveRegistry::hiphop()),
         }
@@ -36,7 +34,7 @@ impl Default for DanceStyles {
 impl DanceStyles {
     /// Adds a style's catalog (replacing one of the same name).
     pub fn register_style(&mut self, style: StyleCatalog) {
-        let mut shared = self.styles.write().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let mut shared = self.styles.0.write().unwrap_or_else(|poisoned| poisoned.into_inner());
         Arc::make_mut(&mut shared).register(style);
     }
 
@@ -48,12 +46,24 @@ impl DanceStyles {
 
     /// The styles as they are now.
     pub fn styles(&self) -> Arc<StyleRegistry> {
-        self.styles.read().unwrap_or_else(|poisoned| poisoned.into_inner()).clone()
+        self.styles.current()
     }
 
     /// The registry the loaders read at each load.
-    pub(crate) fn shared(&self) -> Arc<RwLock<Arc<StyleRegistry>>> {
+    pub(crate) fn shared(&self) -> SharedStyles {
         self.styles.clone()
+    }
+}
+
+/// The app's style registry, shared with the script loaders, which read it at each load: a
+/// style registered after the plugin is built is known to every later load.
+#[derive(Clone)]
+pub(crate) struct SharedStyles(Arc<RwLock<Arc<StyleRegistry>>>);
+
+impl SharedStyles {
+    /// The styles as they are now.
+    pub(crate) fn current(&self) -> Arc<StyleRegistry> {
+        self.0.read().unwrap_or_else(|poisoned| poisoned.into_inner()).clone()
     }
 }
 

@@ -146,7 +146,7 @@ pub fn measure(
                 }
             }
             // A slide runs to its end between two frames: the frame after it anchors anew.
-            let sliding = active(timeline, t).any(|m| m.leg == Some(side) && slides(m));
+            let sliding = timeline.running_at(t).any(|m| m.leg == Some(side) && slides(m));
             match anchor {
                 Some(spot) if ball.y <= PLANTED && !sliding && !slid => {
                     planted_drift = planted_drift.max(Vec3::new(ball.x - spot.x, 0.0, ball.z - spot.z).length());
@@ -181,19 +181,10 @@ pub fn measure(
 
 /// Every joint's stage-space transform at every frame, frame-major like the clip.
 fn world_positions(clip: &BakedClip) -> Vec<JointTransform> {
-    let joints = &clip.skeleton.joints;
-    let mut world: Vec<JointTransform> = Vec::with_capacity(clip.frames() * joints.len());
-    for f in 0..clip.frames() {
-        let local = clip.frame(f);
-        let base = world.len();
-        for (j, joint) in joints.iter().enumerate() {
-            // Parents come before their children in the skeleton.
-            let w = match joint.parent {
-                Some(p) => world[base + p].mul(&local[j]),
-                None => local[j],
-            };
-            world.push(w);
-        }
+    let n = clip.skeleton.joints.len();
+    let mut world = vec![JointTransform::IDENTITY; clip.frames() * n];
+    for (f, out) in world.chunks_exact_mut(n).enumerate() {
+        clip.skeleton.world_into(clip.frame(f), out);
     }
     world
 }
@@ -264,12 +255,6 @@ fn knee_bend(knee: &JointTransform) -> f32 {
 fn distance_to_grid(t: f64, beats: &BeatMap) -> f64 {
     let half = (beats.beat_at(t) * 2.0).round() / 2.0;
     (beats.seconds_at(half) - t).abs()
-}
-
-/// The moves of `timeline` whose motion runs at `t`.
-fn active(timeline: &Timeline, t: f64) -> impl Iterator<Item = &TimedMove> {
-    let until = timeline.moves.partition_point(|m| m.start <= t);
-    timeline.moves[..until].iter().filter(move |m| m.performed && m.end >= t)
 }
 
 #[cfg(test)]

@@ -132,12 +132,7 @@ impl Rig {
         pose.world.resize(n, JointTransform::IDENTITY);
         pose.local.resize(n, JointTransform::IDENTITY);
         self.solve_local_into(controls, &mut pose.local);
-        for (i, joint) in self.skeleton.joints.iter().enumerate() {
-            pose.world[i] = match joint.parent {
-                Some(p) => pose.world[p].mul(&pose.local[i]),
-                None => pose.local[i],
-            };
-        }
+        self.skeleton.world_into(&pose.local, &mut pose.world);
     }
 
     /// Writes each joint's transform in its parent's frame (what entity `Transform`s

@@ -234,6 +234,17 @@ impl Skeleton {
         self.joints.iter().position(|j| j.name == name)
     }
 
+    /// Every joint's transform in the dancer's stage space from their local ones (both
+    /// indexed like [`Self::joints`]; parents come before their children).
+    pub fn world_into(&self, local: &[JointTransform], world: &mut [JointTransform]) {
+        for (i, joint) in self.joints.iter().enumerate().take(local.len().min(world.len())) {
+            world[i] = match joint.parent {
+                Some(p) => world[p].mul(&local[i]),
+                None => local[i],
+            };
+        }
+    }
+
     /// Joint `joint`'s transform in the dancer's stage space, composed from the local
     /// transforms of it and its ancestors (identity for an index out of range).
     pub fn world_transform(&self, joint: usize, local: &[JointTransform]) -> JointTransform {

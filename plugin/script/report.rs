@@ -63,8 +63,7 @@ fn idle(who: &str, plan: &DancePlan, spans: &[LineSpan], time: &Timebase) -> (Ve
     let warnings = idle
         .iter()
         .map(|span| {
-            let before = spans.iter().filter(|s| s.end <= span.start + 1e-6).max_by(|a, b| a.end.total_cmp(&b.end));
-            let line = before.or_else(|| spans.iter().find(|s| s.start >= span.end - 1e-6)).map_or(1, |s| s.line);
+            let line = span.neighbour(spans, |s| (s.start, s.end)).map_or(1, |s| s.line);
             let at = super::plan::SourceLocation { file: plan.file.clone(), line, column: 1, length: 1 };
             Diagnostic::at(Severity::Warning, &at, format!("{who} {}", span.describe(time.grid.map)))
         })

@@ -31,10 +31,14 @@ pub struct StartGrid<'a> {
 }
 
 impl StartGrid<'_> {
+    /// The frame rate, 24 where the one given is not a positive number.
+    fn fps(&self) -> f64 {
+        if self.fps.is_finite() && self.fps > 0.0 { self.fps } else { 24.0 }
+    }
+
     /// The song time of animation frame `frame` (frame 1 is time 0).
     pub fn frame_seconds(&self, frame: u32) -> f64 {
-        let fps = if self.fps.is_finite() && self.fps > 0.0 { self.fps } else { 24.0 };
-        f64::from(frame.max(1) - 1) / fps
+        f64::from(frame.max(1) - 1) / self.fps()
     }
 
     /// The beat at which `start` falls, and a warning (located at `at`) where a frame is off
@@ -52,8 +56,7 @@ impl StartGrid<'_> {
                 let off = beat - nearest;
                 let message = (on_a_beat && off.abs() > OFF_GRID_BEATS).then(|| {
                     let beat_seconds = self.map.seconds_at(nearest);
-                    let fps = if self.fps.is_finite() && self.fps > 0.0 { self.fps } else { 24.0 };
-                    let frame_there = (beat_seconds * fps).round() as i64 + 1;
+                    let frame_there = (beat_seconds * self.fps()).round() as i64 + 1;
                     let number = nearest as u64 + 1;
                     let side = if off > 0.0 { "after" } else { "before" };
                     let fix = if self.snap { format!("; it is moved onto beat {number}") } else { String::new() };
@@ -147,6 +150,16 @@ pub struct IdleSpan {
 }
 
 impl IdleSpan {
+    /// Of `items`, each with its span in beats, the one ending last at or before this span
+    /// starts, else the first starting at or after it ends: where a warning about it is put.
+    pub fn neighbour<'a, T>(&self, items: &'a [T], span_of: impl Fn(&T) -> (f64, f64)) -> Option<&'a T> {
+        let before = items
+            .iter()
+            .filter(|item| span_of(item).1 <= self.start + SAME_BEAT)
+            .max_by(|a, b| span_of(a).1.total_cmp(&span_of(b).1));
+        before.or_else(|| items.iter().find(|item| span_of(item).0 >= self.end - SAME_BEAT))
+    }
+
     /// `stands still from 35.24 s to 68.87 s (68 beats: beats 69 to 137, bars 18 to 35) while
     /// the song plays`, for a subject the caller puts first.
     pub fn describe(&self, map: &BeatMap) -> String {

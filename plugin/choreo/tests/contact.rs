@@ -25,12 +25,6 @@ fn timelines() -> [Timeline; 2] {
     [compile_celtic(&troupe.characters[0].dance, &beats).0, compile_celtic(&plan(EVERY_MOVE), &beats).0]
 }
 
-/// The performed moves running at `t` (their motion, rests excluded, contains `t`).
-fn active(timeline: &Timeline, t: f64) -> impl Iterator<Item = &TimedMove> {
-    let until = timeline.moves.partition_point(|m| m.start <= t);
-    timeline.moves[..until].iter().filter(move |m| m.performed && m.end >= t)
-}
-
 /// Whether a move works on a foot: its leg, or every foot for whole-body moves (WAIT
 /// moves nothing).
 fn moves_foot(m: &TimedMove, side: Side) -> bool {
@@ -56,7 +50,7 @@ fn feet_on_the_floor(timeline: &Timeline) {
         for side in Side::BOTH {
             let p = c.foot(side).position;
             assert!(p.y >= -1e-5, "{side:?} foot below the floor at {t}: {p}");
-            let busy = active(timeline, t).any(|m| moves_foot(m, side));
+            let busy = timeline.running_at(t).any(|m| moves_foot(m, side));
             let state = timeline.foot_state_at(t);
             if !busy && !state.is_airborne(side) {
                 assert!(p.y.abs() <= FLOOR, "{side:?} foot resting {} m off the floor at {t}", p.y);
@@ -67,7 +61,7 @@ fn feet_on_the_floor(timeline: &Timeline) {
                 *slot = None;
                 continue;
             }
-            let sliding = active(timeline, t).any(|m| m.leg == Some(side) && slides(m));
+            let sliding = timeline.running_at(t).any(|m| m.leg == Some(side) && slides(m));
             match slot {
                 Some((since, anchor)) if !sliding => {
                     let drift = Vec3::new(p.x - anchor.x, 0.0, p.z - anchor.z).length();
@@ -142,13 +136,13 @@ fn balanced_and_turned_out(timeline: &Timeline) {
             let out = side.sign() * (c.foot(side).yaw - facing);
             assert!(out >= TURN_OUT - 1e-4, "{side:?} foot turned out only {out} rad at {t}");
         }
-        if active(timeline, t).any(|m| TURN_MOVES.contains(&m.name.as_str())) {
+        if timeline.running_at(t).any(|m| TURN_MOVES.contains(&m.name.as_str())) {
             continue;
         }
         let pelvis = Vec3::new(c.upper_body.position.x, 0.0, c.upper_body.position.z);
         let state = timeline.foot_state_at(t);
         let resting =
-            Side::BOTH.iter().all(|&s| !state.is_airborne(s) && !active(timeline, t).any(|m| moves_foot(m, s)));
+            Side::BOTH.iter().all(|&s| !state.is_airborne(s) && !timeline.running_at(t).any(|m| moves_foot(m, s)));
         if resting {
             let ankles = (c.left_leg.ankle(&timeline.dims) + c.right_leg.ankle(&timeline.dims)) * 0.5;
             let off = (pelvis - Vec3::new(ankles.x, 0.0, ankles.z)).length();
