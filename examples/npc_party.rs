@@ -1,7 +1,7 @@
 //! A small game scene: a dance hall with low walls and coloured lights. The player walks
 //! in (arrow keys or WASD) and the music starts; four NPCs waiting outside walk in and join
 //! the dance, each flashing the floor under it whenever it starts a move (the plugin's
-//! `MoveStart` event), while the hall's lights pulse on the beats (`BeatMessage`). Three
+//! `MoveStarted` event), while the hall's lights pulse on the beats (`SongBeat`). Three
 //! other NPCs keep strolling around the hall. Everyone walks with the same built-in
 //! character that dances: the game writes a walking gait into its rig controls.
 //!
@@ -301,21 +301,21 @@ fn pose_walkers(time: Res<Time>, mut walkers: Query<(&Gait, &Dancer, &Choreograp
     }
 }
 
-/// A dancing NPC starting a move (the plugin's `MoveStart` event on its entity): its floor
+/// A dancing NPC starting a move (the plugin's `MoveStarted` event on its entity): its floor
 /// flashes in the move's colour.
 fn react_to_move(
-    start: On<MoveStart>,
+    started: On<MoveStarted>,
     mut npcs: Query<(&Npc, &Mode, &Choreography, &mut Flash)>,
     presentation: Res<Presentation>,
 ) {
-    let Ok((npc, mode, choreography, mut flash)) = npcs.get_mut(start.entity) else { return };
+    let Ok((npc, mode, choreography, mut flash)) = npcs.get_mut(started.dancer) else { return };
     if !matches!(mode, Mode::Dancing { .. }) {
         return;
     }
-    let name = start.dance_move.name();
+    let name = started.dance_move.name();
     // The same move, the same colour.
     let hue = name.bytes().fold(0u32, |h, b| h.wrapping_mul(31).wrapping_add(b as u32)) % 360;
-    *flash = Flash { since: start.dance_move.timed_move().start, hue: hue as f32 };
+    *flash = Flash { since: started.dance_move.timed_move().start, hue: hue as f32 };
     if *presentation == Presentation::Print {
         println!("{:7.3} s  {} starts {name}", choreography.time(), npc.name);
     }
@@ -445,7 +445,7 @@ mod show {
     /// Every beat brightens the hall's lights, strong beats most; between beats they fade.
     pub fn pulse_lights(
         time: Res<Time>,
-        mut beats: MessageReader<BeatMessage>,
+        mut beats: MessageReader<SongBeat>,
         mut pulse: Local<f32>,
         mut lights: Query<(&BeatLight, &mut PointLight)>,
     ) {

@@ -13,7 +13,9 @@ pub(crate) struct AssetFile {
 #[derive(Debug, thiserror::Error)]
 #[error("cannot read '{file}': {source}")]
 pub struct AssetReadError {
+    /// The asset's path (forward slashes, relative to its asset source).
     pub file: String,
+    /// The I/O error the reader returned.
     pub source: std::io::Error,
 }
 

@@ -9,7 +9,10 @@
 //! with the [`song`], [`dance`] and [`character`] modules. [`export`] bakes dances into
 //! BVH and glTF files.
 
+#![warn(missing_docs)]
+
 pub mod analysis;
+mod announce;
 mod asset_file;
 pub mod audio;
 pub mod character;
@@ -21,14 +24,17 @@ pub mod motion;
 #[cfg(feature = "panel")]
 mod panel;
 mod plugin;
+mod reflect_opaque;
 pub mod script;
+mod settings;
 pub mod song;
 pub mod synth;
 
 pub use asset_file::AssetReadError;
 #[cfg(feature = "panel")]
 pub use panel::MusicDancePanelPlugin;
-pub use plugin::{MusicDancePlugin, MusicDanceSettings, MusicDanceSystems};
+pub use plugin::{MusicDanceCorePlugin, MusicDancePlugin, MusicDanceSystems};
+pub use settings::MusicDanceSettings;
 
 /// Everything a game needs to get started.
 pub mod prelude {
@@ -36,8 +42,8 @@ pub mod prelude {
     pub use crate::character::{CustomCharacter, NamedCharacter};
     pub use crate::choreo::FootState;
     pub use crate::dance::{
-        BeatMessage, Choreography, DanceOnHold, DanceScript, DanceSource, DanceStyles, Dancer, DancerControls,
-        DancerPose, DynamicsMessage, MoveEnded, MoveStart, MoveStarted, MusicDanceAppExt, Troupe,
+        Choreography, DanceOnHold, DanceScript, DanceSource, DanceStyles, Dancer, DancerControls, DancerPose,
+        DynamicsChanged, MoveEnded, MoveStarted, MusicDanceAppExt, ScriptError, SongBeat, Troupe,
     };
     pub use crate::song::{
         AudioOutputMode, BeatMapReady, BeatSource, Song, SongClock, SongFinished, SongPlayback, SongPlayer, SongState,

@@ -31,21 +31,24 @@ fn draw_panel(
     mut contexts: EguiContexts,
     beat_maps: Res<Assets<BeatMap>>,
     errors: Res<ScriptErrors>,
-    mut songs: Query<(&SongPlayer, &SongClock, &mut SongPlayback)>,
-    dancers: Query<(Entity, &Choreography), With<Dancer>>,
+    mut songs: Query<(Entity, &SongPlayer, &SongClock, &mut SongPlayback)>,
+    dancers: Query<(Entity, &Dancer, &Choreography)>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
+    let first_song = Dancer::first_song(songs.iter().map(|(song, ..)| song));
     egui::Window::new("Music dance").default_width(420.0).show(ctx, |ui| {
-        for (player, clock, mut playback) in &mut songs {
+        for (song, player, clock, mut playback) in &mut songs {
             let map = match &player.beats {
                 BeatSource::Map(handle) => beat_maps.get(handle),
                 _ => None,
             };
             song_header(ui, clock, map, &mut playback);
             ui.separator();
-            let dancer_count = dancers.iter().count();
+            // Each dancer under the song it follows, with that song's clock.
+            let followers = || dancers.iter().filter(|(_, dancer, _)| dancer.followed_song(first_song) == Some(song));
+            let dancer_count = followers().count();
             ui.label(format!("{dancer_count} dancers"));
-            for (entity, choreography) in dancers.iter().take(STRIPS) {
+            for (entity, _, choreography) in followers().take(STRIPS) {
                 dancer_strip(ui, entity, choreography, clock.seconds());
             }
             if dancer_count > STRIPS {

@@ -23,7 +23,7 @@ pub fn build(app: &mut App, options: Options) -> Result<(), AppExit> {
     Ok(())
 }
 
-fn print_beats(mut beats: MessageReader<BeatMessage>, clocks: Query<&SongClock>) {
+fn print_beats(mut beats: MessageReader<SongBeat>, clocks: Query<&SongClock>) {
     for beat in beats.read() {
         let Ok(clock) = clocks.get(beat.song) else { continue };
         let kind = if beat.strong { "strong" } else { "weak" };

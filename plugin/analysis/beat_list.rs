@@ -5,6 +5,7 @@
 /// One line of a beat list.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ListedBeat {
+    /// When the beat falls, seconds from the start of the song.
     pub time: f64,
     /// Position in the bar, 1 = downbeat, when the file gives it.
     pub in_bar: Option<u8>,

@@ -37,7 +37,9 @@ pub struct Tempo {
 /// One tempo hypothesis and its weight (histogram count or normalised score).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TempoCandidate {
+    /// The tempo, beats per minute.
     pub bpm: f64,
+    /// Its support: the histogram count (thesis algorithm) or the normalised score (default algorithm).
     pub weight: f64,
 }
 
@@ -77,15 +79,20 @@ pub struct Dynamics {
 /// A crescendo or decrescendo.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DynamicsSpan {
+    /// Where the change begins, seconds.
     pub start: f64,
+    /// Where it ends, seconds.
     pub end: f64,
+    /// Rising or falling.
     pub kind: DynamicsChange,
 }
 
 /// Direction of a dynamics span.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum DynamicsChange {
+    /// The loudness rises over the span.
     Crescendo,
+    /// The loudness falls over the span.
     Decrescendo,
 }
 

@@ -11,10 +11,18 @@ pub enum AnalysisError {
     InvalidSampleRate(u32),
     /// The audio is shorter than the algorithm needs.
     #[error("the audio is {seconds:.3} s long; analysis needs at least {minimum:.1} s")]
-    TooShort { seconds: f64, minimum: f64 },
+    TooShort {
+        /// The audio's length, seconds.
+        seconds: f64,
+        /// The least length the algorithm needs, seconds.
+        minimum: f64,
+    },
     /// A sample is NaN or infinite.
     #[error("sample {index} is not a finite number")]
-    NonFinite { index: usize },
+    NonFinite {
+        /// Index of the first such sample in the mono sample buffer.
+        index: usize,
+    },
     /// The audio is silent (or too quiet to hold any beat).
     #[error("the audio is silent: no beats to find")]
     Silent,
@@ -23,5 +31,10 @@ pub enum AnalysisError {
     NoBeats,
     /// A parameter of the algorithm is outside its valid range.
     #[error("invalid analysis parameter `{name}`: {reason}")]
-    InvalidParameter { name: &'static str, reason: String },
+    InvalidParameter {
+        /// The parameter's field name (`max_bpm`).
+        name: &'static str,
+        /// What is wrong with its value (`must be above min_bpm`).
+        reason: String,
+    },
 }

@@ -6,7 +6,14 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum AnalysisSettings {
     /// A constant-tempo grid given by the game (a kira clock, authored music): no analysis.
-    Constant { bpm: f64, first_beat: f64, beats_per_bar: u8 },
+    Constant {
+        /// The tempo, beats per minute.
+        bpm: f64,
+        /// Time of the first beat (a downbeat), seconds.
+        first_beat: f64,
+        /// Beats in a bar (at least 1).
+        beats_per_bar: u8,
+    },
     /// Beats read from a list (a ground-truth `.beats` file, a MIDI tempo map): no analysis.
     Listed,
     /// The default, fully automatic algorithm ([`crate::analysis::auto`]).

@@ -30,7 +30,9 @@ pub struct DecodedSong {
 #[derive(Debug, thiserror::Error)]
 #[error("cannot decode song '{file}': {reason}")]
 pub struct DecodeError {
+    /// The file name given to [`decode_song`].
     pub file: String,
+    /// What is wrong with the file, in words (for example "the file is empty").
     pub reason: String,
 }
 

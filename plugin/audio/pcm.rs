@@ -3,11 +3,14 @@
 /// Mono audio samples in -1..=1 at `sample_rate` Hz.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Audio {
+    /// One mono sample per frame, in -1..=1.
     pub samples: Vec<f32>,
+    /// Frames per second, in Hz.
     pub sample_rate: u32,
 }
 
 impl Audio {
+    /// Wraps mono `samples` played at `sample_rate` Hz.
     pub fn new(samples: Vec<f32>, sample_rate: u32) -> Self {
         Self { samples, sample_rate }
     }

@@ -4,12 +4,14 @@
 //! scene) is driven through its node names instead ([`NamedCharacter`]).
 
 mod named_nodes;
+mod plugin;
 mod spawn;
 #[cfg(feature = "render")]
 mod visuals;
 
 pub use named_nodes::{ControlNodes, NamedCharacter};
 pub(crate) use named_nodes::{bind_named_characters, write_control_nodes};
+pub use plugin::{BuiltinCharacterPlugin, CharacterPlugin};
 pub(crate) use spawn::spawn_builtin_characters;
 pub use spawn::{CustomCharacter, RigCache};
 #[cfg(feature = "render")]

@@ -7,6 +7,7 @@
 
 use std::sync::Arc;
 
+use bevy::ecs::entity::EntityHashSet;
 use bevy::prelude::*;
 
 use super::spawn::{CustomCharacter, RigCache};
@@ -17,7 +18,8 @@ use crate::motion::{ControlId, JointTransform, Rig, control_transform};
 /// as the dancer's child or the dancer itself): once the scene's nodes exist the plugin
 /// finds them by name and drives them. Names match exactly, or after a Maya-style
 /// namespace (`EXPORT_June22:LeftLegCtrl` matches `LeftLegCtrl`).
-#[derive(Component, Clone, Copy, Debug, Default)]
+#[derive(Component, Reflect, Clone, Copy, Debug, Default)]
+#[reflect(Component, Debug, Clone, Default)]
 #[require(CustomCharacter)]
 pub struct NamedCharacter;
 
@@ -45,24 +47,41 @@ struct ControlNode {
     from_dancer: JointTransform,
 }
 
-/// Named characters not bound yet.
-type UnboundNamedCharacters = (With<NamedCharacter>, Without<ControlNodes>);
 /// What binding reads of a scene's nodes.
 type SceneNode = (Option<&'static Name>, &'static Transform, Option<&'static ChildOf>);
+/// Named characters that are new, or whose size changed.
+type ChangedNamedCharacters = (With<NamedCharacter>, Or<(Added<NamedCharacter>, Changed<Dancer>)>);
 
-/// Binds every new named character whose scene has spawned.
+/// Binds named characters to the nodes of their scenes, and binds them again whenever that
+/// can change what they bind to: when named nodes appear under them (a scene spawning, perhaps
+/// after other children were added, or spawning again), when their troupe loads, and when
+/// their size changes. A dancer whose nodes match nothing yet stays unbound until they do.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn bind_named_characters(
     mut commands: Commands,
     mut rigs: ResMut<RigCache>,
     troupes: Res<Assets<Troupe>>,
-    dancers: Query<(Entity, &Dancer), UnboundNamedCharacters>,
+    mut troupe_events: MessageReader<AssetEvent<Troupe>>,
+    mut warned: Local<EntityHashSet>,
+    named_dancers: Query<(Entity, &Dancer), With<NamedCharacter>>,
+    changed_dancers: Query<Entity, ChangedNamedCharacters>,
+    new_names: Query<Entity, Or<(Added<Name>, Changed<ChildOf>)>>,
+    parents: Query<&ChildOf>,
     children: Query<&Children>,
     nodes: Query<SceneNode>,
 ) {
-    for (dancer_entity, dancer) in &dancers {
-        if children.iter_descendants(dancer_entity).next().is_none() {
-            continue; // The scene has not spawned yet.
-        }
+    let mut to_bind: EntityHashSet = changed_dancers.iter().collect();
+    for named in &new_names {
+        to_bind.extend(parents.iter_ancestors(named).filter(|e| named_dancers.contains(*e)));
+    }
+    if troupe_events
+        .read()
+        .any(|e| matches!(e, AssetEvent::LoadedWithDependencies { .. } | AssetEvent::Modified { .. }))
+    {
+        to_bind.extend(named_dancers.iter().map(|(e, _)| e));
+    }
+    for dancer_entity in to_bind {
+        let Ok((_, dancer)) = named_dancers.get(dancer_entity) else { continue };
         let Some(control_names) = control_names(dancer, &troupes) else { continue };
         let named: Vec<(&str, Entity)> = children
             .iter_descendants(dancer_entity)
@@ -81,18 +100,21 @@ pub(crate) fn bind_named_characters(
             .collect();
         let bound_joints = joints.iter().filter(|e| **e != Entity::PLACEHOLDER).count();
         if bound_joints == 0 && controls.is_empty() {
-            warn!(
-                "dancer {dancer_entity}: no node of its scene is named like a joint ({}, …) or a control; \
-                 nothing of it will dance",
-                rig.skeleton().joints.iter().take(3).map(|j| j.name.as_str()).collect::<Vec<_>>().join(", ")
-            );
-        } else {
-            info!(
-                "dancer {dancer_entity}: driving {bound_joints} of {} joints and {} controls by name",
-                joints.len(),
-                controls.len()
-            );
+            if !named.is_empty() && warned.insert(dancer_entity) {
+                warn!(
+                    "dancer {dancer_entity}: no node under it is named like a joint ({}, …) or a control yet; \
+                     it is bound when such nodes appear",
+                    rig.skeleton().joints.iter().take(3).map(|j| j.name.as_str()).collect::<Vec<_>>().join(", ")
+                );
+            }
+            commands.entity(dancer_entity).remove::<(DancerRig, ControlNodes)>();
+            continue;
         }
+        info!(
+            "dancer {dancer_entity}: driving {bound_joints} of {} joints and {} controls by name",
+            joints.len(),
+            controls.len()
+        );
         commands
             .entity(dancer_entity)
             .insert((DancerRig { rig: rig.clone(), joints }, ControlNodes { rig, nodes: controls }));

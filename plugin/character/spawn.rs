@@ -9,7 +9,8 @@ use crate::dance::{Dancer, DancerRig};
 use crate::motion::{BodyDims, Rig, Skeleton};
 
 /// Put this on a dancer whose character the game provides, so the built-in one is not spawned.
-#[derive(Component, Clone, Copy, Debug, Default)]
+#[derive(Component, Reflect, Clone, Copy, Debug, Default)]
+#[reflect(Component, Debug, Clone, Default)]
 pub struct CustomCharacter;
 
 /// One rig per leg length, shared by every dancer of that size.
@@ -19,6 +20,8 @@ pub struct RigCache {
 }
 
 impl RigCache {
+    /// The built-in skeleton's rig for a dancer whose legs are `leg_length` metres long
+    /// (the same `Arc` for every dancer of that size).
     pub fn rig(&mut self, leg_length: f32) -> Arc<Rig> {
         self.rigs
             .entry(leg_length.to_bits())
@@ -27,18 +30,28 @@ impl RigCache {
     }
 }
 
-/// New dancers that want the built-in character.
-type NewBuiltinDancers = (Added<Dancer>, Without<DancerRig>, Without<CustomCharacter>);
+/// Dancers that are new or changed and want the built-in character.
+type BuiltinDancers = (Or<(Added<Dancer>, Changed<Dancer>)>, Without<CustomCharacter>);
 
-/// Gives new dancers the built-in skeleton: joint entities in the skeleton's
-/// hierarchy, the root a child of the dancer, each at its rest offset.
+/// Gives every new dancer the built-in skeleton (joint entities in the skeleton's
+/// hierarchy, the root a child of the dancer, each at its rest offset), and a new one of the
+/// new size to a dancer whose `leg_length` changed.
 pub(crate) fn spawn_builtin_characters(
     mut commands: Commands,
     mut rigs: ResMut<RigCache>,
-    dancers: Query<(Entity, &Dancer), NewBuiltinDancers>,
+    dancers: Query<(Entity, &Dancer, Option<&DancerRig>), BuiltinDancers>,
 ) {
-    for (dancer_entity, dancer) in &dancers {
+    for (dancer_entity, dancer, old) in &dancers {
         let rig = rigs.rig(dancer.leg_length);
+        if let Some(old) = old {
+            if Arc::ptr_eq(&old.rig, &rig) {
+                continue;
+            }
+            // Another size: bones of other lengths, so other joints and meshes.
+            if let Some(&root) = old.joints.first() {
+                commands.entity(root).despawn();
+            }
+        }
         let mut joints: Vec<Entity> = Vec::with_capacity(rig.skeleton().joints.len());
         for joint in &rig.skeleton().joints {
             let parent = joint.parent.map_or(dancer_entity, |p| joints[p]);

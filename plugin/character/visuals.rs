@@ -10,9 +10,12 @@ use crate::export::{BodyMaterial, ShapeKind, body_shapes};
 
 /// How a dancer with the built-in character looks. Optional: dancers without it
 /// get [`CharacterLook::default`].
-#[derive(Component, Clone, Debug)]
+#[derive(Component, Reflect, Clone, Debug)]
+#[reflect(Component, Debug, Clone, Default)]
 pub struct CharacterLook {
+    /// The torso's and head's colour.
     pub body: Color,
+    /// The arms' and legs' colour.
     pub limbs: Color,
     /// Long ears (the thesis's rabbit character), off for people.
     pub ears: bool,
@@ -26,10 +29,10 @@ impl Default for CharacterLook {
     }
 }
 
-/// Dancers with the built-in character that just got their rig.
-type NewBuiltinRigs = (Added<DancerRig>, Without<super::CustomCharacter>);
+/// Dancers with the built-in character that just got a rig (their first, or one of a new size).
+type NewBuiltinRigs = (Changed<DancerRig>, Without<super::CustomCharacter>);
 
-/// Adds meshes under the joints of every dancer that just got its rig.
+/// Adds meshes under the joints of every dancer that just got a rig.
 pub(crate) fn add_character_visuals(
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,

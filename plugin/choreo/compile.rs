@@ -31,6 +31,7 @@ pub struct CompileSettings {
     pub front: Side,
     /// Where the dancer stands at the start (the point between the feet) and its facing.
     pub position: Vec3,
+    /// The dancer's facing at the start: yaw about +Y in radians, 0 faces +Z, positive turns left.
     pub facing: f32,
     /// The whole dance starts this many beats later (`OFFSET:` in a master script).
     pub offset_beats: f64,
@@ -65,6 +66,7 @@ impl Default for CompileSettings {
 /// Something the compiler did not do as written, with where it was written.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Warning {
+    /// The warning in one line (a foot rule broken, a START off the beat grid, a span standing still).
     pub message: String,
     /// The move's origin (script line first, then routine lines), empty if unknown.
     pub origin: Vec<SourceLocation>,
@@ -75,8 +77,11 @@ pub struct Warning {
 /// One compiled character of a troupe.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CompiledCharacter {
+    /// The number after `CHARACTER` in the master script.
     pub id: u32,
+    /// The character's compiled dance.
     pub timeline: Timeline,
+    /// What the compiler could not do as written for this character.
     pub warnings: Vec<Warning>,
 }
 

@@ -10,7 +10,9 @@ use crate::motion::Side;
 /// ankle and the direction its toes point.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PlantedFoot {
+    /// The floor point under the ankle, stage space in metres (`y = 0`).
     pub position: Vec3,
+    /// Where the toes point, turn-out included: yaw about +Y in radians, 0 points along +Z.
     pub yaw: f32,
 }
 

@@ -20,16 +20,23 @@ pub struct TimedMove {
     pub leg: Option<Side>,
     /// Its slot and its motion (after rests), in song beats.
     pub slot_start_beat: f64,
+    /// The end of its slot, song beats.
     pub slot_end_beat: f64,
+    /// The start of its motion (later by any `^` rests before it), song beats.
     pub start_beat: f64,
+    /// The end of its motion (earlier by any `^` rests after it), song beats.
     pub end_beat: f64,
     /// The same in song seconds.
     pub slot_start: f64,
+    /// The end of its slot, song seconds.
     pub slot_end: f64,
+    /// The start of its motion, song seconds.
     pub start: f64,
+    /// The end of its motion, song seconds.
     pub end: f64,
     /// The dynamics level the move used (fixed at its start, or its pair's).
     pub level: u8,
+    /// `TURN: Left|Right N`: the direction and quarter turns; `None` for other moves.
     pub turn: Option<TurnSpec>,
     /// Index in [`Timeline::moves`] of the main movement this one runs with.
     pub main: usize,
@@ -38,6 +45,7 @@ pub struct TimedMove {
     pub performed: bool,
     /// The foot state when it starts and once it is laid down.
     pub before: FootState,
+    /// The foot state once the move is laid down.
     pub after: FootState,
     /// Where it was written (script line first, then the routine lines it came through).
     pub origin: Vec<SourceLocation>,
@@ -60,7 +68,9 @@ pub struct Timeline {
     pub moves: Vec<TimedMove>,
     /// The foot state before the first move.
     pub initial: FootState,
+    /// The dancer's body lengths, metres (from the leg length it was compiled for).
     pub dims: BodyDims,
+    /// The control tracks that sampling evaluates.
     pub tracks: Tracks,
 }
 

@@ -11,6 +11,10 @@
 /// How long a requested seek may take to reach the audio thread, seconds.
 const SEEK_GRACE: f64 = 0.25;
 
+/// A step this far (seconds) from where playing on at the real time's pace would have put
+/// the clock is a jump (the audio position leapt), not playing through.
+const JUMP: f64 = 0.1;
+
 /// Pure song-time estimator; feed it one observation per frame.
 #[derive(Clone, Debug)]
 pub struct ClockEstimator {
@@ -23,6 +27,10 @@ pub struct ClockEstimator {
     /// After a requested seek: ignore raw positions far from the new one until
     /// this real time, since the audio thread has not seen the seek yet.
     seek_pending_until: Option<f64>,
+    /// A seek was requested since the last update.
+    seek_requested: bool,
+    /// The last update jumped rather than played through.
+    jumped: bool,
     /// Errors above this many seconds snap instead of easing.
     pub snap_threshold: f64,
     /// Fraction of the remaining error removed each frame.
@@ -37,6 +45,8 @@ impl Default for ClockEstimator {
             last_now: 0.0,
             estimate: 0.0,
             seek_pending_until: None,
+            seek_requested: false,
+            jumped: false,
             snap_threshold: 0.05,
             smoothing: 0.2,
         }
@@ -49,10 +59,26 @@ impl ClockEstimator {
         self.estimate
     }
 
+    /// Whether the last [`update`](Self::update) jumped (a seek was requested, or the audio
+    /// position leapt) rather than played on at the pace of real time. A slow frame is not a
+    /// jump: the song played through it, and what it passed happened.
+    pub fn jumped(&self) -> bool {
+        self.jumped
+    }
+
     /// Takes this frame's raw position (seconds) at real time `now` (seconds, any
     /// origin, non-decreasing) and returns the new estimate. `playing` is false
     /// while the sound is paused or stopped: the clock then holds the raw position.
     pub fn update(&mut self, raw: f64, now: f64, rate: f64, playing: bool) -> f64 {
+        let (before, before_now, first) = (self.estimate, self.last_now, self.anchor.is_none());
+        let estimate = self.follow(raw, now, rate, playing);
+        let played_on = before + (now - before_now).max(0.0) * if playing { rate } else { 0.0 };
+        let leapt = !first && (estimate - played_on).abs() > JUMP;
+        self.jumped = std::mem::take(&mut self.seek_requested) || leapt;
+        estimate
+    }
+
+    fn follow(&mut self, raw: f64, now: f64, rate: f64, playing: bool) -> f64 {
         let raw = if raw.is_finite() { raw } else { self.last_raw };
         if let Some(deadline) = self.seek_pending_until {
             let speed = if playing { rate } else { 0.0 };
@@ -82,6 +108,7 @@ impl ClockEstimator {
     /// stale raw value still reported until the next callback is ignored.
     pub fn snap(&mut self, position: f64, now: f64) {
         self.hold(position, now);
+        self.seek_requested = true;
         self.seek_pending_until = Some(now + SEEK_GRACE);
     }
 
@@ -166,6 +193,32 @@ mod tests {
         let resumed = clock.update(5.2, 9.0 + 1.0 / 60.0, 1.0, true);
         assert!((resumed - (5.2 + 1.0 / 60.0)).abs() < 1e-9);
         assert!((clock.update(5.2, 9.1, 1.0, true) - 5.3).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_slow_frame_plays_through_a_seek_and_a_leap_jump() {
+        let mut clock = ClockEstimator::default();
+        for k in 0..60 {
+            let t = f64::from(k) / 60.0;
+            clock.update(t, t, 1.0, true);
+            assert!(!clock.jumped(), "frame {k}");
+        }
+        // A one-second hitch: the audio played on meanwhile.
+        clock.update(2.0, 2.0, 1.0, true);
+        assert!(!clock.jumped());
+        // A requested seek, and an audio position that leapt on its own.
+        clock.snap(30.0, 2.1);
+        clock.update(2.1, 2.1 + 1.0 / 60.0, 1.0, true);
+        assert!(clock.jumped());
+        clock.update(30.05, 2.15, 1.0, true);
+        assert!(!clock.jumped());
+        clock.update(10.0, 2.2, 1.0, true);
+        assert!(clock.jumped());
+        // Pausing holds without a jump; a position that moves while paused jumps.
+        clock.update(10.0, 3.0, 1.0, false);
+        assert!(!clock.jumped());
+        clock.update(20.0, 3.1, 1.0, false);
+        assert!(clock.jumped());
     }
 
     #[test]

@@ -3,14 +3,11 @@
 
 use bevy::prelude::*;
 
-use super::{Choreography, DanceOnHold, Dancer, DancerControls, MoveEnded, MoveRef, MoveStart, MoveStarted};
+use super::{Choreography, DanceOnHold, Dancer, DancerControls, MoveEnded, MoveRef, MoveStarted};
+use crate::announce::announce;
 use crate::choreo::{FootState, Timeline};
 use crate::motion::{BodyDims, Controls};
 use crate::song::{SongClock, SongPlayer};
-
-/// A frame never advances the song more than this (Bevy clamps frame time to 250 ms);
-/// a bigger step is a seek, whose skipped moves are not reported.
-const SEEK_STEP: f64 = 0.3;
 
 /// How far a waiting dancer's toes turn out, radians.
 const WAITING_TURN_OUT: f32 = 0.25;
@@ -30,17 +27,14 @@ type DancingDancer =
 /// Samples each dancer's timeline at its song's time. Allocates nothing per frame.
 pub(crate) fn advance_dancers(
     mut commands: Commands,
-    songs: Query<&SongClock, With<SongPlayer>>,
+    songs: Query<(Entity, &SongClock), With<SongPlayer>>,
     mut dancers: Query<DancingDancer, Without<DanceOnHold>>,
     mut started: MessageWriter<MoveStarted>,
     mut ended: MessageWriter<MoveEnded>,
 ) {
-    let first_song = songs.iter().next();
+    let first_song = Dancer::first_song(songs.iter().map(|(song, _)| song));
     for (entity, dancer, mut choreography, mut controls, feet) in &mut dancers {
-        let clock = match dancer.song {
-            Some(song) => songs.get(song).ok(),
-            None => first_song,
-        };
+        let clock = dancer.followed_song(first_song).and_then(|song| songs.get(song).ok()).map(|(_, clock)| clock);
         // Until it has a song and a compiled dance (the beat map may still be being
         // analysed) a dancer stands.
         let stand = |controls: &mut DancerControls| {
@@ -57,9 +51,9 @@ pub(crate) fn advance_dancers(
             stand(&mut controls);
             continue;
         };
-        if choreography.fresh || time < previous || time - previous > SEEK_STEP {
+        if choreography.fresh || clock.jumped() || time < previous {
             // A new dance, or a seek: start counting from here without reporting the past.
-            let baseline = if choreography.fresh && time >= previous { previous } else { time };
+            let baseline = if choreography.fresh && !clock.jumped() && time >= previous { previous } else { time };
             set_baseline(choreography, &timeline, baseline);
         }
         let current = timeline.move_index_at(time);
@@ -67,8 +61,7 @@ pub(crate) fn advance_dancers(
         if let Some(last) = current {
             for index in first_new..=last {
                 let dance_move = MoveRef { timeline: timeline.clone(), index };
-                started.write(MoveStarted { dancer: entity, dance_move: dance_move.clone() });
-                commands.trigger(MoveStart { entity, dance_move });
+                announce(&mut started, &mut commands, MoveStarted { dancer: entity, dance_move });
             }
         }
         choreography.current = current;
@@ -78,7 +71,7 @@ pub(crate) fn advance_dancers(
                 break;
             }
             let dance_move = MoveRef { timeline: timeline.clone(), index: choreography.next_to_end };
-            ended.write(MoveEnded { dancer: entity, dance_move });
+            announce(&mut ended, &mut commands, MoveEnded { dancer: entity, dance_move });
             choreography.next_to_end += 1;
         }
         timeline.sample_with(time, &mut choreography.cursor, &mut controls.0);

@@ -21,25 +21,34 @@ use crate::motion::{Controls, JointTransform};
 ///     commands.spawn((Dancer::character(troupe, 1), Transform::from_xyz(-1.0, 0.0, 0.0)));
 /// }
 /// ```
-#[derive(Component, Clone, Debug)]
+#[derive(Component, Reflect, Clone, Debug)]
+#[reflect(Component, Debug, Clone)]
 #[require(Choreography, DancerControls, DancerPose, Transform)]
 pub struct Dancer {
+    /// The script it dances.
     pub script: DanceSource,
     /// Start this many beats later than the script says (a canon).
     pub offset_beats: f64,
     /// Overrides the script's `DYNAMICS: on|off`.
     pub dynamics: Option<bool>,
-    /// The song entity to follow; `None` follows the first [`SongPlayer`](crate::song::SongPlayer).
+    /// The song entity to follow; `None` follows the first [`SongPlayer`](crate::song::SongPlayer)
+    /// (the one spawned first: the lowest entity).
     pub song: Option<Entity>,
     /// Leg length in metres: every distance of the dance scales with it.
     pub leg_length: f32,
 }
 
 /// Which script a dancer performs.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Reflect, Clone, Debug, PartialEq)]
+#[reflect(Debug, PartialEq, Clone)]
 pub enum DanceSource {
-    /// Character `character` of a master script.
-    Troupe { troupe: Handle<Troupe>, character: u32 },
+    /// One character of a master script.
+    Troupe {
+        /// The `.troupe` master script.
+        troupe: Handle<Troupe>,
+        /// The number after `CHARACTER` in it.
+        character: u32,
+    },
     /// A sequence script on its own.
     Dance(Handle<DanceScript>),
     /// A hip-hop mapping script, mapped onto the song's strong and weak beats and dynamics.
@@ -66,21 +75,35 @@ impl Dancer {
         Self::new(DanceSource::Groove(script))
     }
 
+    /// The song entity this dancer follows, given the first song of the app (see [`Dancer::song`]).
+    pub fn followed_song(&self, first_song: Option<Entity>) -> Option<Entity> {
+        self.song.or(first_song)
+    }
+
+    /// The song a dancer with no [`Dancer::song`] follows, among the app's song entities.
+    pub fn first_song(songs: impl IntoIterator<Item = Entity>) -> Option<Entity> {
+        songs.into_iter().min()
+    }
+
+    /// Starts `beats` beats later than the script says (a canon).
     pub fn with_offset_beats(mut self, beats: f64) -> Self {
         self.offset_beats = beats;
         self
     }
 
+    /// Follows the song entity `song` instead of the first one.
     pub fn with_song(mut self, song: Entity) -> Self {
         self.song = Some(song);
         self
     }
 
+    /// Turns dynamics (moves growing with the music's loudness) on or off, whatever the script says.
     pub fn with_dynamics(mut self, on: bool) -> Self {
         self.dynamics = Some(on);
         self
     }
 
+    /// A dancer of this leg length, metres (every distance of the dance scales with it).
     pub fn with_leg_length(mut self, metres: f32) -> Self {
         self.leg_length = metres;
         self
@@ -88,11 +111,15 @@ impl Dancer {
 }
 
 /// The compiled dance a dancer follows and where it is in it.
-#[derive(Component, Clone, Debug, Default)]
+#[derive(Component, Reflect, Clone, Debug, Default)]
+#[reflect(Component, Debug, Clone, Default)]
 pub struct Choreography {
+    #[reflect(ignore)]
     pub(crate) timeline: Option<Arc<Timeline>>,
     /// A newer compile (after a script or beat map changed), taken at the next move boundary.
+    #[reflect(ignore)]
     pub(crate) pending: Option<Arc<Timeline>>,
+    #[reflect(ignore)]
     pub(crate) key: Option<super::timelines::TimelineKey>,
     /// Index of the latest move that has started.
     pub(crate) current: Option<usize>,
@@ -103,6 +130,7 @@ pub struct Choreography {
     /// Song time of the last update.
     pub(crate) time: f64,
     /// Where the last sample was in each track (a hint that makes the next one O(1)).
+    #[reflect(ignore)]
     pub(crate) cursor: SampleCursor,
 }
 
@@ -127,19 +155,22 @@ impl Choreography {
 /// dancer's timeline nor reports its moves, and the game writes [`DancerControls`] itself
 /// (a walk, a cut-scene pose); the rig is still solved from them. Removed, the dancer
 /// dances on from the song's current time, without reporting the moves it missed.
-#[derive(Component, Clone, Copy, Debug, Default)]
+#[derive(Component, Reflect, Clone, Copy, Debug, Default)]
+#[reflect(Component, Debug, Clone, Default)]
 pub struct DanceOnHold;
 
 /// Every rig control of the dancer at the current song time (the thesis's
 /// `LeftLegCtrl`, `upperBodyGroup`, … as sampled from the timeline), in the
 /// dancer's own space.
-#[derive(Component, Clone, Debug, Default)]
+#[derive(Component, Reflect, Clone, Debug, Default)]
+#[reflect(Component, Debug, Clone, Default)]
 pub struct DancerControls(pub Controls);
 
 /// The built-in skeleton's joints solved from [`DancerControls`] (IK included):
 /// each joint's transform in its parent's space, by [`JointId::index`](crate::motion::JointId::index)
 /// (what the joint entities' `Transform`s get; transform propagation does the rest).
-#[derive(Component, Clone, Debug, Default)]
+#[derive(Component, Reflect, Clone, Debug, Default)]
+#[reflect(Component, Debug, Clone, Default)]
 pub struct DancerPose(pub Vec<JointTransform>);
 
 /// `FootState` is a plain type of the pure choreography layer; on a dancer it is

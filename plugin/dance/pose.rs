@@ -10,9 +10,13 @@ use crate::motion::rig::LaneGroup;
 use crate::motion::{JointTransform, Rig};
 
 /// The joint entities of a dancer's skeleton, by [`JointId::index`](crate::motion::JointId::index).
-#[derive(Component, Clone, Debug)]
+#[derive(Component, Reflect, Clone, Debug)]
+#[reflect(Component, Debug, Clone, from_reflect = false)]
 pub struct DancerRig {
+    /// The skeleton the joints are solved with (shared by every dancer of the same size).
+    #[reflect(ignore)]
     pub rig: Arc<Rig>,
+    /// The joint entities, by [`JointId::index`](crate::motion::JointId::index).
     pub joints: Vec<Entity>,
 }
 

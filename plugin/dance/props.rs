@@ -12,17 +12,23 @@ use crate::dance::Choreography;
 
 /// The props of a groove dancer: their motion (shared by every dancer of the same
 /// dance), this frame's poses, and the child entities that show them.
-#[derive(Component, Clone, Debug)]
+#[derive(Component, Reflect, Clone, Debug)]
+#[reflect(Component, Debug, Clone, from_reflect = false)]
 pub struct DanceProps {
+    /// How every object moves over the dance.
+    #[reflect(ignore)]
     pub scene: Arc<SceneMotion>,
+    /// Each object's pose at the dance's current time, in the dancer's space.
     pub poses: Vec<ObjectPose>,
     /// One entity per object, in [`SceneMotion::objects`] order, each named after its object.
     pub entities: Vec<Entity>,
 }
 
 /// Marks a prop entity: which object of its dancer's [`DanceProps`] it shows.
-#[derive(Component, Clone, Copy, Debug)]
+#[derive(Component, Reflect, Clone, Copy, Debug)]
+#[reflect(Component, Debug, Clone)]
 pub struct DanceProp {
+    /// The object's index in [`DanceProps::entities`] and [`SceneMotion::objects`].
     pub index: usize,
 }
 

@@ -1,6 +1,7 @@
 //! The latest error of every script that failed to load or reload, and what compiling each
-//! script against its song found, for the game and the panel to show. The asset server logs
-//! each failure too; a failed reload leaves the last good version of the script playing.
+//! script against its song found, for the game and the panel to show. Each failure is also
+//! sent as a [`ScriptError`] message when it happens, and logged by the asset server; a
+//! failed reload leaves the last good version of the script playing.
 
 use bevy::asset::{AssetLoadFailedEvent, UntypedAssetId};
 use bevy::prelude::*;
@@ -9,8 +10,10 @@ use super::{DanceScript, GrooveScript, Troupe};
 
 /// Scripts whose latest load failed, with the rendered, located errors, and the warnings of
 /// the dances compiled from scripts that loaded.
-#[derive(Resource, Clone, Debug, Default)]
+#[derive(Resource, Reflect, Clone, Debug, Default)]
+#[reflect(Resource, Debug, Clone, Default)]
 pub struct ScriptErrors {
+    /// The latest failure of each script that does not load now, oldest first.
     pub errors: Vec<ScriptError>,
     /// What compiling a script against its song's beat map found: START frames off the beat
     /// grid, spans where a dancer stands still while the song plays, moves the foot rules
@@ -19,7 +22,8 @@ pub struct ScriptErrors {
 }
 
 /// The warnings of one compiled dance.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Reflect, Clone, Debug, PartialEq)]
+#[reflect(Debug, PartialEq, Clone)]
 pub struct ScriptWarning {
     /// The script's asset path.
     pub path: String,
@@ -29,8 +33,11 @@ pub struct ScriptWarning {
     pub messages: Vec<String>,
 }
 
-/// One script's failure.
-#[derive(Clone, Debug, PartialEq)]
+/// A script failed to load or reload: sent as a message when it happens, and kept in
+/// [`ScriptErrors`] until the script loads again. (It concerns an asset, not an entity, so
+/// it is a message only.)
+#[derive(Message, Reflect, Clone, Debug, PartialEq)]
+#[reflect(Debug, PartialEq, Clone)]
 pub struct ScriptError {
     /// The asset path that failed.
     pub path: String,
@@ -39,9 +46,9 @@ pub struct ScriptError {
 }
 
 impl ScriptErrors {
-    fn set(&mut self, path: String, message: String) {
-        self.errors.retain(|e| e.path != path);
-        self.errors.push(ScriptError { path, message });
+    fn set(&mut self, error: ScriptError) {
+        self.errors.retain(|e| e.path != error.path);
+        self.errors.push(error);
     }
 
     fn clear(&mut self, path: &str) {
@@ -60,6 +67,7 @@ impl ScriptErrors {
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn collect_script_errors(
     mut errors: ResMut<ScriptErrors>,
+    mut sent: MessageWriter<ScriptError>,
     server: Res<AssetServer>,
     mut failed_troupes: MessageReader<AssetLoadFailedEvent<Troupe>>,
     mut failed_dances: MessageReader<AssetLoadFailedEvent<DanceScript>>,
@@ -85,7 +93,9 @@ pub(crate) fn collect_script_errors(
         .chain(failed_dances.read().map(|f| (f.path.to_string(), f.error.to_string())))
         .chain(failed_grooves.read().map(|f| (f.path.to_string(), f.error.to_string())));
     for (path, message) in failed.collect::<Vec<_>>() {
-        errors.set(path, message);
+        let error = ScriptError { path, message };
+        sent.write(error.clone());
+        errors.set(error);
     }
 }
 

@@ -12,10 +12,10 @@ use super::script_errors::ScriptWarning;
 use super::{
     Choreography, DanceProps, DanceScript, DanceSource, DanceStyles, Dancer, GrooveScript, ScriptErrors, Troupe,
 };
+use crate::MusicDanceSettings;
 use crate::analysis::BeatMap;
 use crate::choreo::groove::SceneMotion;
 use crate::choreo::{CompileSettings, GrooveSettings, Timeline, compile, compile_groove, idle_warnings};
-use crate::plugin::MusicDanceSettings;
 use crate::script::{DancePlan, GroovePlan};
 use crate::song::{BeatSource, SongPlayer};
 
@@ -119,11 +119,9 @@ pub(crate) fn assign_timelines(
     songs: Query<(Entity, &SongPlayer)>,
     mut dancers: Query<(Entity, &Dancer, &mut Choreography, Option<&DanceProps>)>,
 ) {
+    let first_song = Dancer::first_song(songs.iter().map(|(song, _)| song));
     for (entity, dancer, mut choreography, props) in &mut dancers {
-        let song = match dancer.song {
-            Some(entity) => songs.get(entity).ok(),
-            None => songs.iter().next(),
-        };
+        let song = dancer.followed_song(first_song).and_then(|song| songs.get(song).ok());
         let Some((_, player)) = song else { continue };
         let BeatSource::Map(grid) = &player.beats else { continue };
         let Some(beat_map) = beat_maps.get(grid) else { continue };

@@ -12,12 +12,18 @@ pub const MAX_FRAMES: usize = 1_000_000;
 /// Why a dance could not be baked.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum BakeError {
+    /// The frame rate (frames per second) given is zero, negative or not finite.
     #[error("the frame rate must be a positive number, not {0}")]
     FrameRate(f64),
+    /// The length in seconds given is negative or not finite.
     #[error("the length must be zero or more seconds, not {0}")]
     Duration(f64),
+    /// The clip would have more than [`MAX_FRAMES`] frames.
     #[error("{frames} frames are more than the {MAX_FRAMES} one file may hold")]
-    TooLong { frames: f64 },
+    TooLong {
+        /// How many frames the length and frame rate ask for.
+        frames: f64,
+    },
 }
 
 /// One dancer's motion as keys: `frames` poses `1 / fps` seconds apart from song time 0,
@@ -27,6 +33,7 @@ pub enum BakeError {
 pub struct BakedClip {
     /// The skeleton the keys belong to.
     pub skeleton: Skeleton,
+    /// Frames per second: frame `f` is at song time `f / fps` seconds.
     pub fps: f64,
     /// Frame-major: frame `f`'s joints are `local[f * joints .. (f + 1) * joints]`.
     local: Vec<JointTransform>,

@@ -28,6 +28,7 @@ pub struct MeshPart {
 /// The character's mesh: one part per material.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BodyMesh {
+    /// Each material with its triangles, in [`BodyMaterial::ALL`]'s order.
     pub parts: Vec<(BodyMaterial, MeshPart)>,
 }
 

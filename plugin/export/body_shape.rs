@@ -56,14 +56,19 @@ pub enum ShapeKind {
     /// A cylinder of `2 * half_length` along local Y with hemispheres on both ends
     /// (bevy's `Capsule3d`).
     Capsule {
+        /// The radius of the cylinder and its hemispheres, metres.
         radius: f32,
+        /// Half the cylinder's length, not counting the hemispheres, metres.
         half_length: f32,
     },
     /// A box of `size` (full extents along local X, Y, Z).
     Cuboid {
+        /// Full extents along local X, Y and Z, metres.
         size: Vec3,
     },
+    /// A ball.
     Sphere {
+        /// Its radius, metres.
         radius: f32,
     },
 }
@@ -73,10 +78,13 @@ pub enum ShapeKind {
 pub struct BodyShape {
     /// The joint it moves with.
     pub joint: JointId,
+    /// The solid and its size.
     pub kind: ShapeKind,
     /// Its placement in the joint's frame.
     pub translation: Vec3,
+    /// Its orientation in the joint's frame (a capsule's local Y turned onto its bone).
     pub rotation: Quat,
+    /// The material it is drawn with.
     pub material: BodyMaterial,
 }
 

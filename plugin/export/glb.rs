@@ -22,8 +22,10 @@ use crate::motion::JointId;
 /// Why a clip could not be written as GLB.
 #[derive(Debug, thiserror::Error)]
 pub enum GlbError {
+    /// The file would be this many bytes, more than a GLB's 32-bit lengths allow.
     #[error("the file would be {0} bytes, more than the 4 GiB a GLB can hold")]
     TooLarge(usize),
+    /// The glTF JSON could not be serialised; the message says why.
     #[error("cannot write the glTF JSON: {0}")]
     Json(String),
 }

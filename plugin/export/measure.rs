@@ -25,6 +25,7 @@ pub const STRIKE_WINDOW: f64 = 0.040;
 /// A foot is down when its sole is at most this high, metres; it has been lifted (so that
 /// coming down again is a strike) once its sole rose above [`LIFTED`].
 pub const DOWN: f32 = 0.005;
+/// A foot whose sole rose above this height, metres, has been lifted: its next coming down is a strike.
 pub const LIFTED: f32 = 0.02;
 /// The ball of a foot at most this high (metres) is planted: it must not slide.
 pub const PLANTED: f32 = 0.001;
@@ -34,6 +35,7 @@ pub const PLANTED: f32 = 0.001;
 pub struct DanceMeasures {
     /// The song's beats (those the clip covers) and how many of them the dancer moves on.
     pub beats: usize,
+    /// How many of those beats the dancer moves on (some joint moves at least [`DANCED_MOTION`]).
     pub beats_danced: usize,
     /// Beat Align Score (Bailando, CVPR 2022; EDGE, CVPR 2023): the mean over the song's beats
     /// of `exp(-d² / 2σ²)`, `d` the distance to the nearest kinematic beat (a local minimum of
@@ -42,6 +44,7 @@ pub struct DanceMeasures {
     /// Feet arriving on the floor, and how many of them within [`STRIKE_WINDOW`] of a beat or
     /// half-beat.
     pub strikes: usize,
+    /// How many of those strikes came within [`STRIKE_WINDOW`] of a beat or half-beat.
     pub strikes_on_grid: usize,
     /// The farthest a planted foot's ball slid, metres, outside the moves that slide it by
     /// design.
@@ -54,6 +57,7 @@ pub struct DanceMeasures {
     /// plane), and how far from it the dance ends: how much stage a dance needs, and whether
     /// the dancer comes back to its place.
     pub farthest_travel: f32,
+    /// How far the root is from its starting spot at the last frame, metres (floor plane).
     pub end_travel: f32,
     /// Spans longer than a bar where the song has beats and the dancer no move.
     pub idle: Vec<IdleSpan>,

@@ -40,7 +40,9 @@ pub fn pitch_only(pitch: f32) -> Quat {
 /// Left or right side of the body.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Side {
+    /// The dancer's left (+X when facing +Z).
     Left,
+    /// The dancer's right (−X when facing +Z).
     Right,
 }
 
@@ -76,14 +78,23 @@ impl Side {
 /// The named controls of the rig.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum ControlId {
+    /// The dancer's root on the floor ([`LocatorControl`], thesis `Locator`).
     Locator,
+    /// The pelvis and torso ([`UpperBodyControl`], thesis `upperBodyGroup`).
     UpperBody,
+    /// The left foot's IK control ([`FootControl`], thesis `LeftLegCtrl`).
     LeftLeg,
+    /// The right foot's IK control ([`FootControl`], thesis `RightLegCtrl`).
     RightLeg,
+    /// The left hand's target ([`ArmControl`]).
     LeftArm,
+    /// The right hand's target ([`ArmControl`]).
     RightArm,
+    /// The head's turn, nod and tilt ([`HeadControl`]).
     Head,
+    /// The left ear's flop ([`EarControl`]).
     LeftEar,
+    /// The right ear's flop ([`EarControl`]).
     RightEar,
 }
 
@@ -133,7 +144,9 @@ impl ControlId {
 /// The dancer's root on the stage: a point on the floor between the feet and the facing.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct LocatorControl {
+    /// The point on the floor, stage space, metres (`y` is normally 0).
     pub position: Vec3,
+    /// The facing, radians about +Y (0 faces +Z, positive turns to the dancer's left).
     pub yaw: f32,
 }
 
@@ -141,7 +154,9 @@ pub struct LocatorControl {
 /// the torso's orientation.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct UpperBodyControl {
+    /// The pelvis, stage space, metres.
     pub position: Vec3,
+    /// The torso's facing in stage space, radians about +Y (not relative to the locator).
     pub yaw: f32,
     /// Forward lean (positive leans forward).
     pub pitch: f32,
@@ -200,15 +215,18 @@ impl FootControl {
 /// shoulder joint, metres.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ArmControl {
+    /// The wrist target, metres from the shoulder in the upper body's frame (x left, y up, z forward).
     pub hand: Vec3,
 }
 
 /// The head control, relative to the torso.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct HeadControl {
+    /// Turn, radians about the torso's Y axis (positive looks to the dancer's left).
     pub yaw: f32,
     /// Nod (positive looks down).
     pub pitch: f32,
+    /// Tilt, radians about the forward axis (positive tips the top of the head to the dancer's right).
     pub roll: f32,
 }
 
@@ -244,14 +262,23 @@ impl EarControl {
 /// Every control's pose at one moment.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Controls {
+    /// The dancer's root on the floor and its facing.
     pub locator: LocatorControl,
+    /// The pelvis position and the torso's orientation.
     pub upper_body: UpperBodyControl,
+    /// The left foot's IK target.
     pub left_leg: FootControl,
+    /// The right foot's IK target.
     pub right_leg: FootControl,
+    /// The left hand's target.
     pub left_arm: ArmControl,
+    /// The right hand's target.
     pub right_arm: ArmControl,
+    /// The head's rotation relative to the torso.
     pub head: HeadControl,
+    /// The left ear's rotation relative to the head.
     pub left_ear: EarControl,
+    /// The right ear's rotation relative to the head.
     pub right_ear: EarControl,
 }
 

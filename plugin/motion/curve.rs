@@ -101,7 +101,9 @@ pub enum Shape {
 /// normalised time), holding 0 before it and 1 after it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Progress {
+    /// The curve progress follows inside the window.
     pub shape: Shape,
+    /// `(start, end)` in the move's normalised time 0..=1; progress is 0 before `start` and 1 after `end`.
     pub window: (f32, f32),
 }
 

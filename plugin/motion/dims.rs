@@ -11,7 +11,9 @@ pub const DEFAULT_LEG_LENGTH: f32 = 0.9;
 pub struct BodyDims {
     /// Hip to ankle with a straight leg (`thigh + shin`).
     pub leg: f32,
+    /// Hip to knee.
     pub thigh: f32,
+    /// Knee to ankle.
     pub shin: f32,
     /// Ankle joint above the floor when the foot is flat.
     pub ankle_height: f32,

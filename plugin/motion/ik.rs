@@ -17,7 +17,9 @@ const HARD_LIMIT: f32 = 0.9995;
 /// A solved two-bone chain: the middle joint and the end joint positions.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TwoBone {
+    /// The middle joint (knee, elbow), in the same space as the root and target given.
     pub mid: Vec3,
+    /// The end joint (ankle, wrist): the target, or as close to it as the chain reaches.
     pub end: Vec3,
     /// Whether the end reached the target (false when the target was out of reach).
     pub reached: bool,
@@ -27,7 +29,9 @@ pub struct TwoBone {
 /// bends to (a knee, bending forward) or away from it (an elbow, bending back).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Front {
+    /// The upper bone's +Z points to the bend side (a leg: the knee bends forward).
     Bend,
+    /// The upper bone's +Z points away from the bend side (an arm: the elbow bends back).
     AwayFromBend,
 }
 

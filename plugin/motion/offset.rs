@@ -23,13 +23,18 @@ use super::track::{Motion, Retime, Track, TrackCursor, unit_time};
 /// the shoulder).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PoseOffset {
+    /// Displacement in the control's own frame, metres.
     pub translation: Vec3,
+    /// Radians about x (see above for the sign on each control).
     pub pitch: f32,
+    /// Radians about y, positive to the left.
     pub yaw: f32,
+    /// Radians about z, positive tips the top to the dancer's right; on a foot it turns the knee out.
     pub roll: f32,
 }
 
 impl PoseOffset {
+    /// No displacement and no rotation: adding it changes nothing.
     pub const ZERO: Self = Self { translation: Vec3::ZERO, pitch: 0.0, yaw: 0.0, roll: 0.0 };
 
     /// A pure translation.
@@ -86,12 +91,14 @@ pub enum Path {
 /// A detour added on the way, scaled by the motion's `bump` offset.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Bump {
+    /// No detour: `bump` is ignored.
     None,
     /// Half a sine period (eq. 4.3, `c = π / total`): 0 → 1 → 0.
     Arc,
     /// The Jump curve, eq. 4.3 from π to 4π (thesis fig. 4.4, 4.6): a knee dip of `dip`
     /// (a fraction of the bump), the flight, a dip on landing.
     Jump {
+        /// Depth of each knee dip as a fraction of the bump (the dips go the other way).
         dip: f32,
     },
 }
@@ -102,13 +109,21 @@ pub enum Bump {
 /// jump).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct OffsetMotion {
+    /// Start time, seconds.
     pub start: f64,
+    /// End time, seconds.
     pub end: f64,
+    /// The offset at `start` (before `blend` and the bump).
     pub from: PoseOffset,
+    /// The offset at `end`, held after it.
     pub to: PoseOffset,
+    /// How the offset travels from `from` to `to`.
     pub path: Path,
+    /// The detour at its peak (where `shape` is 1); zero for none.
     pub bump: PoseOffset,
+    /// The curve `bump` is scaled by over the segment; 0 at both ends.
     pub shape: Bump,
+    /// A difference added in full at `start` and eased out to zero by `end`; zero for none.
     pub blend: PoseOffset,
 }
 
@@ -192,13 +207,16 @@ impl Retime for OffsetMotion {
 pub struct OffsetLayer {
     /// The script's name for it (`LeftFootCtrl`, `LeftGround`…).
     pub name: String,
+    /// The control the layer moves.
     pub control: ControlId,
+    /// The layer's offset over time (zero at rest).
     pub track: Track<OffsetMotion>,
 }
 
 /// Every offset layer of a dancer; layers on the same control add up.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct OffsetTracks {
+    /// The layers in the order they were created (the order [`OffsetTracks::offsets_at`] takes cursors in).
     pub layers: Vec<OffsetLayer>,
 }
 

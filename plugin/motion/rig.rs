@@ -16,9 +16,11 @@ use super::skeleton::{JointId, Skeleton};
 #[derive(Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[repr(C)]
 pub struct JointTransform {
+    /// Position in the outer frame (the parent's, or stage space), metres.
     pub translation: Vec3,
     #[serde(skip)]
     zero_lane: f32,
+    /// Orientation in the outer frame.
     pub rotation: Quat,
 }
 
@@ -32,8 +34,10 @@ impl std::fmt::Debug for JointTransform {
 }
 
 impl JointTransform {
+    /// No translation and no rotation.
     pub const IDENTITY: Self = Self::new(Vec3::ZERO, Quat::IDENTITY);
 
+    /// The transform that moves by `translation` (metres) and turns by `rotation`.
     pub const fn new(translation: Vec3, rotation: Quat) -> Self {
         Self { translation, zero_lane: 0.0, rotation }
     }
@@ -101,6 +105,7 @@ pub struct Rig {
 }
 
 impl Rig {
+    /// A rig for `skeleton` (normally [`Skeleton::built_in`]); solves the relaxed arms once.
     pub fn new(skeleton: Skeleton) -> Self {
         let rest = JointId::ALL.map(|j| {
             JointTransform::new(

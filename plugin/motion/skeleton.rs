@@ -23,30 +23,45 @@ pub enum JointId {
     Root,
     /// Between the hip joints, driven by `upperBodyGroup`.
     Pelvis,
+    /// Above the pelvis; keeps its rest rotation, so it turns with the upper body.
     Spine,
+    /// Above the spine; the shoulders hang from it.
     Chest,
+    /// Between the chest and the head.
     Neck,
     /// Driven by `HeadCtrl`.
     Head,
     /// Driven by `LeftEarCtrl` (optional in the mesh).
     LeftEar,
+    /// Driven by `RightEarCtrl` (optional in the mesh).
     RightEar,
     /// Shoulder joint; with `LeftElbow` and `LeftWrist` solved by two-bone IK to `LeftArmCtrl`.
     LeftShoulder,
+    /// The left elbow, the middle joint of the arm's IK chain.
     LeftElbow,
+    /// The left hand, the end of the arm's IK chain: where `LeftArmCtrl` puts it.
     LeftWrist,
+    /// Shoulder joint; with `RightElbow` and `RightWrist` solved by two-bone IK to `RightArmCtrl`.
     RightShoulder,
+    /// The right elbow, the middle joint of the arm's IK chain.
     RightElbow,
+    /// The right hand, the end of the arm's IK chain: where `RightArmCtrl` puts it.
     RightWrist,
     /// Hip joint; with `LeftKnee` and `LeftAnkle` solved by two-bone IK to `LeftLegCtrl`.
     LeftHip,
+    /// The left knee, the middle joint of the leg's IK chain.
     LeftKnee,
+    /// The left ankle, the end of the leg's IK chain; turned by `LeftLegCtrl`'s yaw and heel raise.
     LeftAnkle,
     /// The ball of the foot (the `LeftLegCtrl` contact point); stays flat on the floor.
     LeftToes,
+    /// Hip joint; with `RightKnee` and `RightAnkle` solved by two-bone IK to `RightLegCtrl`.
     RightHip,
+    /// The right knee, the middle joint of the leg's IK chain.
     RightKnee,
+    /// The right ankle, the end of the leg's IK chain; turned by `RightLegCtrl`'s yaw and heel raise.
     RightAnkle,
+    /// The ball of the foot (the `RightLegCtrl` contact point); stays flat on the floor.
     RightToes,
 }
 
@@ -149,6 +164,7 @@ pub enum JointDrive {
 /// One joint of the skeleton.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Joint {
+    /// The name written into scenes and exports ([`JointId::name`] for the built-in joints).
     pub name: String,
     /// Index of the parent joint; `None` for the root.
     pub parent: Option<usize>,
@@ -156,17 +172,20 @@ pub struct Joint {
     pub rest_offset: Vec3,
     /// Length of the bone from this joint to its (main) child, metres; 0 for end joints.
     pub length: f32,
+    /// What sets the joint's rotation when the rig is solved.
     pub drive: JointDrive,
 }
 
 /// The built-in character: joints in parent-before-child order, indexed by [`JointId`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Skeleton {
+    /// Every joint, indexed by [`JointId::index`]; parents come before their children.
     pub joints: Vec<Joint>,
     /// The proportions the skeleton was built from.
     pub dims: BodyDims,
     /// Upper arm and forearm lengths.
     pub upper_arm: f32,
+    /// Elbow to wrist, metres.
     pub forearm: f32,
 }
 

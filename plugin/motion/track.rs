@@ -11,6 +11,7 @@ use super::curve::{Progress, hop, jump, mix, sine_arc};
 
 /// One parametric segment of a control's motion.
 pub trait Motion {
+    /// What the segment moves: a control's pose, an offset, a scalar.
     type Value: Copy;
     /// Start time, seconds.
     fn start(&self) -> f64;
@@ -42,11 +43,14 @@ pub struct TrackCursor(usize);
 /// (it should start from [`Track::value`] at its start for the control not to jump).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Track<M: Motion> {
+    /// The value the control holds before the first motion starts.
     pub initial: M::Value,
+    /// The motions, sorted by start time (see [`Track::push`]).
     pub motions: Vec<M>,
 }
 
 impl<M: Motion> Track<M> {
+    /// A track holding `initial` with no motions.
     pub fn new(initial: M::Value) -> Self {
         Self { initial, motions: Vec::new() }
     }
@@ -116,6 +120,7 @@ impl<M: Motion> Track<M> {
 
 /// Motions whose start can be moved (used to keep tracks sorted).
 pub trait Retime {
+    /// Moves the start to `start` (seconds), moving the end up to it if it was earlier.
     fn retime(&mut self, start: f64);
 }
 
@@ -123,13 +128,16 @@ pub trait Retime {
 /// the body balances over; unchanged while a leg is only lifted).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct FootKey {
+    /// The foot control's pose.
     pub control: FootControl,
+    /// The foot's base on the floor, stage space, metres.
     pub base: Vec3,
 }
 
 /// A rotation of a whole motion about a vertical axis through `pivot` (Turn).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Orbit {
+    /// A point on the vertical axis, stage space, metres.
     pub pivot: Vec3,
     /// Total angle about +Y, radians.
     pub angle: f32,
@@ -141,14 +149,23 @@ pub struct Orbit {
 /// pivot as it goes.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FootMotion {
+    /// Start time, seconds.
     pub start: f64,
+    /// End time, seconds.
     pub end: f64,
+    /// The key at `start`.
     pub from: FootKey,
+    /// The key at `end`, held after it.
     pub to: FootKey,
+    /// Progress of everything but the height: horizontal position, yaw, heel pitch, knee pole, base.
     pub path: Progress,
+    /// Progress of the height (the same as `path` unless set with [`FootMotion::rising`]).
     pub rise: Progress,
+    /// Peak of the sine arc added to the height, metres (0: no lift).
     pub lift: f32,
+    /// The part of the move's normalised time 0..=1 the lift spans, `(start, end)`.
     pub lift_window: (f32, f32),
+    /// A turn of the whole motion about a vertical axis; `None`: no turn.
     pub orbit: Option<Orbit>,
 }
 
@@ -227,12 +244,15 @@ impl Retime for FootMotion {
 /// flight). Both are 0 outside the jump.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JumpMotion {
+    /// Start time, seconds.
     pub start: f64,
+    /// End time, seconds: the jump's slot is `start..end`.
     pub end: f64,
     /// Apex of the flight, metres.
     pub height: f32,
     /// Depth of the knee dips, metres.
     pub dip: f32,
+    /// Where in the slot the dips and the flight fall.
     pub shape: JumpShape,
 }
 
@@ -275,10 +295,15 @@ impl Retime for JumpMotion {
 /// A scalar (facing, torso twist, lean…) eased from one value to another.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ScalarMotion {
+    /// Start time, seconds.
     pub start: f64,
+    /// End time, seconds.
     pub end: f64,
+    /// The value at `start` (radians for an angle, metres for a length).
     pub from: f32,
+    /// The value at `end`, held after it.
     pub to: f32,
+    /// How the value runs from `from` to `to`.
     pub path: Progress,
 }
 

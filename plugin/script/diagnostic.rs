@@ -10,11 +10,14 @@ use super::plan::SourceLocation;
 /// A byte range in one source text.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct Span {
+    /// Byte offset of the first byte.
     pub start: usize,
+    /// Byte offset just past the last byte (exclusive).
     pub end: usize,
 }
 
 impl Span {
+    /// The bytes `start..end`.
     pub fn new(start: usize, end: usize) -> Self {
         Self { start, end }
     }
@@ -37,7 +40,9 @@ pub enum Severity {
 /// One located message about a script.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Diagnostic {
+    /// Error or warning.
     pub severity: Severity,
+    /// The script's file name, as given to the parser or named by the master script.
     pub file: String,
     /// 1-based line.
     pub line: u32,
@@ -45,6 +50,7 @@ pub struct Diagnostic {
     pub column: u32,
     /// Length of the offending text in characters (at least 1).
     pub length: u32,
+    /// What is wrong, in one line (`unknown move SHUFLEHOP`).
     pub message: String,
     /// What the parser expected there, if that helps (`";"`, `a move name`).
     pub expected: Option<String>,
@@ -53,6 +59,7 @@ pub struct Diagnostic {
 }
 
 impl Diagnostic {
+    /// Its severity is [`Severity::Error`].
     pub fn is_error(&self) -> bool {
         self.severity == Severity::Error
     }
@@ -76,11 +83,13 @@ impl Diagnostic {
         }
     }
 
+    /// Sets what the parser expected there (shown as `= expected …`).
     pub fn with_expected(mut self, expected: impl Into<String>) -> Self {
         self.expected = Some(expected.into());
         self
     }
 
+    /// Sets the nearest valid name (shown as `= help: did you mean …?`); `None` clears it.
     pub fn with_suggestion(mut self, suggestion: Option<String>) -> Self {
         self.suggestion = suggestion;
         self
@@ -137,12 +146,15 @@ impl fmt::Display for Diagnostic {
 /// Turns byte spans of one file into line/column diagnostics.
 #[derive(Clone, Debug)]
 pub struct SourceFile<'a> {
+    /// The file name the diagnostics carry.
     pub name: &'a str,
+    /// The whole text of the file.
     pub text: &'a str,
     line_starts: Vec<usize>,
 }
 
 impl<'a> SourceFile<'a> {
+    /// Indexes the line starts of `text`, named `name`.
     pub fn new(name: &'a str, text: &'a str) -> Self {
         let line_starts = std::iter::once(0).chain(text.match_indices('\n').map(|(i, _)| i + 1)).collect();
         Self { name, text, line_starts }
@@ -159,10 +171,12 @@ impl<'a> SourceFile<'a> {
         SourceLocation { file: self.name.to_string(), line: line as u32, column: column as u32, length: length as u32 }
     }
 
+    /// An error at `span`.
     pub fn error(&self, span: Span, message: impl Into<String>) -> Diagnostic {
         Diagnostic::at(Severity::Error, &self.location(span), message)
     }
 
+    /// A warning at `span`.
     pub fn warning(&self, span: Span, message: impl Into<String>) -> Diagnostic {
         Diagnostic::at(Severity::Warning, &self.location(span), message)
     }

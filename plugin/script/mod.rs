@@ -63,6 +63,7 @@ use crate::choreo::style::StyleCatalog;
 /// make: statements with errors are left out of it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Resolved<T> {
+    /// The resolved plan ([`TroupePlan`], [`DancePlan`] or [`GroovePlan`]).
     pub value: T,
     /// Errors and warnings of every file involved, ordered by file and position.
     pub diagnostics: Vec<Diagnostic>,

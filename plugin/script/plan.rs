@@ -8,8 +8,11 @@ use serde::{Deserialize, Serialize};
 /// Where in which file something was written (1-based line and column).
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct SourceLocation {
+    /// The script's file name.
     pub file: String,
+    /// 1-based line.
     pub line: u32,
+    /// 1-based column, in characters.
     pub column: u32,
     /// Length of the token or construct in characters.
     pub length: u32,
@@ -18,6 +21,7 @@ pub struct SourceLocation {
 /// A resolved master script: one entry per character.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TroupePlan {
+    /// The characters in the order the master script declares them.
     pub characters: Vec<CharacterPlan>,
 }
 
@@ -49,6 +53,7 @@ fn default_style() -> String {
 pub struct DancePlan {
     /// The file it came from.
     pub file: String,
+    /// The segments in script order: the moves before the first `START`, then one per `START`.
     pub segments: Vec<Segment>,
 }
 
@@ -100,10 +105,12 @@ pub struct PlannedMove {
     pub part: Option<PartRef>,
     /// The slot the timing table gives, in beats from the segment start.
     pub slot_start: f64,
+    /// The end of the slot, in beats from the segment start.
     pub slot_end: f64,
     /// The motion itself after rests (`^` = 1/8 beat each): `slot_start + rests before`,
     /// `slot_end - rests after`.
     pub start: f64,
+    /// The end of the motion after rests, in beats from the segment start.
     pub end: f64,
     /// `TURN: Left|Right N`.
     pub turn: Option<TurnSpec>,
@@ -118,7 +125,9 @@ pub struct PlannedMove {
 /// Which body part a move is asked of.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum PartRef {
+    /// `LeftLeg`: the left leg.
     LeftLeg,
+    /// `RightLeg`: the right leg.
     RightLeg,
     /// The leg in front at the moment the move starts (used by routines).
     FrontLeg,
@@ -131,12 +140,17 @@ pub enum PartRef {
 /// A turn: direction and number of 90° quarter turns.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TurnSpec {
+    /// `Left` or `Right`, as written after `TURN:`.
     pub direction: TurnDirection,
+    /// Number of 90° quarter turns (`N` in `TURN: Left N`; 1 when none is written).
     pub quarters: u32,
 }
 
+/// Which way a `TURN` rotates the dancer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum TurnDirection {
+    /// `TURN: Left`: anticlockwise seen from above (positive yaw about +Y).
     Left,
+    /// `TURN: Right`: clockwise seen from above (negative yaw).
     Right,
 }

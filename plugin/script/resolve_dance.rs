@@ -42,6 +42,7 @@ pub struct UserRoutine {
     pub name: String,
     /// The path the file was read from.
     pub path: String,
+    /// The file's text, in the sequence-script grammar (a `START` in it is ignored with a warning).
     pub text: String,
 }
 
@@ -71,6 +72,7 @@ pub struct DanceResolver<'a> {
     moves_left: usize,
     /// Set once the move limit was hit, so it is reported once.
     over_limit: bool,
+    /// Errors and warnings of every script resolved so far, in the order found (not sorted).
     pub diagnostics: Vec<Diagnostic>,
 }
 

@@ -32,10 +32,12 @@ impl SourceProvider for FsSource {
 /// Files held in memory, keyed by path.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct MemorySource {
+    /// Path → file text.
     pub files: BTreeMap<String, String>,
 }
 
 impl MemorySource {
+    /// An empty set of files.
     pub fn new() -> Self {
         Self::default()
     }

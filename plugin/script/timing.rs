@@ -20,6 +20,7 @@ pub const OFF_GRID_BEATS: f64 = 1.0 / 16.0;
 /// Beats here are the map's beat numbers ([`BeatMap::beat_at`]: 0 is the song's first beat).
 #[derive(Clone, Copy, Debug)]
 pub struct StartGrid<'a> {
+    /// The song's beat map (or one assumed from a tempo, with `warn` off).
     pub map: &'a BeatMap,
     /// Animation frames per second of `START f` (frame 1 = time 0).
     pub fps: f64,
@@ -146,6 +147,7 @@ pub fn place_segments(plan: &DancePlan, grid: &StartGrid) -> (Vec<PlacedSegment>
 pub struct IdleSpan {
     /// From and to, in beats of the song's beat map.
     pub start: f64,
+    /// Where the span ends, in beats of the song's beat map.
     pub end: f64,
 }
 
@@ -212,9 +214,11 @@ pub fn idle_spans(busy: impl IntoIterator<Item = (f64, f64)>, map: &BeatMap) -> 
 pub struct LineSpan {
     /// The dance file and its 1-based line.
     pub file: String,
+    /// The 1-based line in `file`.
     pub line: u32,
     /// Beats from the start of the dance (segment placement included).
     pub start: f64,
+    /// Where the line's last slot ends, in beats from the start of the dance.
     pub end: f64,
 }
 
@@ -249,6 +253,7 @@ pub fn line_spans(plan: &DancePlan, placed: &[PlacedSegment]) -> Vec<LineSpan> {
 /// The `row`-th line of each dancer, side by side, as the thesis lays out its sync figures.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SyncRow {
+    /// The row's index: 0 is each dancer's first line.
     pub row: usize,
     /// Per dancer: its `row`-th line (line number and end beat), if it has that many.
     pub ends: Vec<Option<(u32, f64)>>,
@@ -259,6 +264,7 @@ pub struct SyncRow {
 /// How several dancers' timings line up.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SyncReport {
+    /// One row per line index, as many as the longest dance has lines.
     pub rows: Vec<SyncRow>,
     /// Beats at which every dancer finishes a line together (the sync points).
     pub common_ends: Vec<f64>,

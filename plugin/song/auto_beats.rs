@@ -12,25 +12,36 @@ use bevy::prelude::*;
 use bevy::tasks::{AsyncComputeTaskPool, Task, futures::check_ready};
 
 use super::{BeatSource, Song, SongPlayer};
+use crate::MusicDanceSettings;
 use crate::analysis::{AnalysisSettings, BeatMap, analyze};
+use crate::announce::announce;
 use crate::audio::Audio;
-use crate::plugin::MusicDanceSettings;
 
-/// Sent when a song's beat map is ready (read from its `.beats.ron`, or analysed).
-#[derive(Message, Clone, Debug)]
+/// A song's beat map is ready (read from its `.beats.ron`, or analysed): a message, and an
+/// event on the song entity.
+#[derive(Message, EntityEvent, Reflect, Clone, Debug)]
+#[reflect(Debug, Clone)]
 pub struct BeatMapReady {
+    /// The song entity.
+    #[event_target]
     pub song: Entity,
+    /// The map, now also the song's [`BeatSource::Map`].
     pub beat_map: Handle<BeatMap>,
+    /// Where it came from.
     pub origin: BeatMapOrigin,
 }
 
 /// Where a [`BeatMapReady`] map came from.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Reflect, Clone, Debug, PartialEq)]
+#[reflect(Debug, PartialEq, Clone)]
 pub enum BeatMapOrigin {
     /// The `.beats.ron` file beside the song.
     File(PathBuf),
     /// Analysed from the audio, taking this many seconds.
-    Analysed { seconds: f64 },
+    Analysed {
+        /// How long the analysis took, wall-clock seconds.
+        seconds: f64,
+    },
 }
 
 /// The running search for one song's beat map.
@@ -107,7 +118,7 @@ pub(crate) fn finish_beat_map_tasks(
                 }
                 let handle = beat_maps.add(map);
                 player.beats = BeatSource::Map(handle.clone());
-                ready.write(BeatMapReady { song: entity, beat_map: handle, origin });
+                announce(&mut ready, &mut commands, BeatMapReady { song: entity, beat_map: handle, origin });
             }
             Err(message) => {
                 error!("{message}");

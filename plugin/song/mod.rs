@@ -5,6 +5,7 @@ mod auto_beats;
 mod beat_map_asset;
 mod output;
 mod player;
+mod plugin;
 pub(crate) mod systems;
 
 pub use asset::{Song, SongLoadError, SongLoader};
@@ -13,4 +14,5 @@ pub(crate) use auto_beats::{finish_beat_map_tasks, start_beat_map_tasks};
 pub use beat_map_asset::{BeatMapLoadError, BeatMapLoader};
 pub use output::{AudioOutput, AudioOutputMode, SILENT_BUFFER_FRAMES, SILENT_SAMPLE_RATE};
 pub use player::{BeatSource, SongClock, SongFinished, SongPlayback, SongPlayer, SongState};
+pub use plugin::SongPlugin;
 pub use systems::SongSound;

@@ -19,10 +19,13 @@ use crate::clock::ClockEstimator;
 ///         .with_beats(BeatSource::Tempo { bpm: 120.0, first_beat: 0.0, beats_per_bar: 4 }));
 /// }
 /// ```
-#[derive(Component, Clone, Debug)]
+#[derive(Component, Reflect, Clone, Debug)]
+#[reflect(Component, Debug, Clone)]
 #[require(SongClock, SongPlayback)]
 pub struct SongPlayer {
+    /// The song to play.
     pub song: Handle<Song>,
+    /// Where its beat grid comes from (a [`BeatSource::Map`] once it is known).
     pub beats: BeatSource,
 }
 
@@ -32,6 +35,7 @@ impl SongPlayer {
         Self { song, beats: BeatSource::Auto }
     }
 
+    /// Takes the beat grid from `beats` instead of [`BeatSource::Auto`].
     pub fn with_beats(mut self, beats: BeatSource) -> Self {
         self.beats = beats;
         self
@@ -39,7 +43,8 @@ impl SongPlayer {
 }
 
 /// Where a song's beat grid comes from.
-#[derive(Clone, Debug, Default)]
+#[derive(Reflect, Clone, Debug, Default)]
+#[reflect(Debug, Clone, Default)]
 pub enum BeatSource {
     /// The `.beats.ron` file beside the song (`music/reel.wav` → `music/reel.beats.ron`)
     /// if there is one, else the song is analysed on the async compute pool with the
@@ -54,12 +59,20 @@ pub enum BeatSource {
     Map(Handle<BeatMap>),
     /// Known tempo (authored or procedural music): a constant grid, no analysis.
     /// It becomes a [`BeatSource::Map`] of that grid when the song starts.
-    Tempo { bpm: f64, first_beat: f64, beats_per_bar: u8 },
+    Tempo {
+        /// Beats per minute.
+        bpm: f64,
+        /// The first beat's time in the song, seconds.
+        first_beat: f64,
+        /// Beats in a bar (4 for 4/4).
+        beats_per_bar: u8,
+    },
 }
 
 /// Requests to the song's playback, applied at the start of the next frame's
 /// clock update (so the clock and the audio change together).
-#[derive(Component, Clone, Debug, Default)]
+#[derive(Component, Reflect, Clone, Debug, Default)]
+#[reflect(Component, Debug, Clone, Default)]
 pub struct SongPlayback {
     paused: bool,
     pending_seek: Option<f64>,
@@ -67,14 +80,17 @@ pub struct SongPlayback {
 }
 
 impl SongPlayback {
+    /// Pauses the song (and with it the clock and the dancers).
     pub fn pause(&mut self) {
         self.pending_pause = Some(true);
     }
 
+    /// Resumes a paused song.
     pub fn resume(&mut self) {
         self.pending_pause = Some(false);
     }
 
+    /// Pauses a playing song, resumes a paused one.
     pub fn toggle(&mut self) {
         let paused = self.pending_pause.unwrap_or(self.paused);
         self.pending_pause = Some(!paused);
@@ -102,11 +118,14 @@ impl SongPlayback {
 
 /// The song's time, as the dancers and the game see it: seconds (after the
 /// latency offset) and, once a beat grid is known, beats.
-#[derive(Component, Clone, Debug, Default)]
+#[derive(Component, Reflect, Clone, Debug, Default)]
+#[reflect(Component, Debug, Clone, Default)]
 pub struct SongClock {
+    #[reflect(ignore)]
     pub(crate) estimator: ClockEstimator,
     pub(crate) seconds: f64,
     pub(crate) previous_seconds: f64,
+    pub(crate) jumped: bool,
     pub(crate) beats: Option<f64>,
     pub(crate) state: SongState,
     pub(crate) duration: f64,
@@ -114,11 +133,14 @@ pub struct SongClock {
 
 /// Where a song is in its life.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Reflect)]
+#[reflect(Debug, PartialEq, Clone, Default)]
 pub enum SongState {
     /// The song asset is still loading.
     #[default]
     Loading,
+    /// Playing: the clock advances.
     Playing,
+    /// Paused by [`SongPlayback::pause`]: the clock holds.
     Paused,
     /// Played to the end (or could not be played).
     Finished,
@@ -135,15 +157,25 @@ impl SongClock {
         self.previous_seconds
     }
 
+    /// Whether the song jumped this frame (a seek, or the audio position leapt) instead of
+    /// playing on from [`previous_seconds`](Self::previous_seconds): what lies between the two
+    /// was skipped, not played, so no beat or move in it is reported. A slow frame is not a
+    /// jump.
+    pub fn jumped(&self) -> bool {
+        self.jumped
+    }
+
     /// Song time in beats (fractional), when the song has a beat grid.
     pub fn beats(&self) -> Option<f64> {
         self.beats
     }
 
+    /// Where the song is in its life: loading, playing, paused or finished.
     pub fn state(&self) -> SongState {
         self.state
     }
 
+    /// Whether the song is playing (not loading, paused or finished).
     pub fn is_playing(&self) -> bool {
         self.state == SongState::Playing
     }
@@ -154,8 +186,12 @@ impl SongClock {
     }
 }
 
-/// Sent once when a song has played to its end.
-#[derive(Message, Clone, Copy, Debug)]
+/// A song has played to its end (or could not be played): sent once, as a message and as an
+/// event on the song entity.
+#[derive(Message, EntityEvent, Reflect, Clone, Copy, Debug, PartialEq, Eq)]
+#[reflect(Debug, PartialEq, Clone)]
 pub struct SongFinished {
+    /// The song entity.
+    #[event_target]
     pub song: Entity,
 }

@@ -7,8 +7,9 @@ use kira::sound::PlaybackState;
 use kira::sound::static_sound::StaticSoundHandle;
 
 use super::{AudioOutput, BeatSource, Song, SongClock, SongFinished, SongPlayback, SongPlayer, SongState};
+use crate::MusicDanceSettings;
 use crate::analysis::BeatMap;
-use crate::plugin::MusicDanceSettings;
+use crate::announce::announce;
 
 /// The kira handle of a playing song.
 #[derive(Component)]
@@ -32,6 +33,7 @@ pub(crate) fn advance_silent_output(time: Res<Time<Real>>, mut output: ResMut<Au
 
 pub(crate) fn start_songs(
     mut commands: Commands,
+    mut finished: MessageWriter<SongFinished>,
     mut output: ResMut<AudioOutput>,
     songs: Res<Assets<Song>>,
     assets: Res<AssetServer>,
@@ -46,6 +48,7 @@ pub(crate) fn start_songs(
             if let Some(bevy::asset::LoadState::Failed(error)) = assets.get_load_state(&player.song) {
                 error!("song failed to load: {error}");
                 clock.state = SongState::Finished;
+                announce(&mut finished, &mut commands, SongFinished { song: entity });
             }
             continue;
         };
@@ -63,12 +66,14 @@ pub(crate) fn start_songs(
             Err(error) => {
                 error!("cannot play song: {error}");
                 clock.state = SongState::Finished;
+                announce(&mut finished, &mut commands, SongFinished { song: entity });
             }
         }
     }
 }
 
 pub(crate) fn update_clocks(
+    mut commands: Commands,
     time: Res<Time<Real>>,
     settings: Res<MusicDanceSettings>,
     beat_maps: Res<Assets<BeatMap>>,
@@ -92,6 +97,7 @@ pub(crate) fn update_clocks(
         let estimate = clock.estimator.update(sound.0.position(), now, 1.0, audible);
         clock.previous_seconds = clock.seconds;
         clock.seconds = estimate - settings.latency;
+        clock.jumped = clock.estimator.jumped();
         clock.beats = match &player.beats {
             BeatSource::None | BeatSource::Auto => None,
             BeatSource::Map(handle) => beat_maps.get(handle).map(|map| map.beat_at(clock.seconds)),
@@ -105,7 +111,7 @@ pub(crate) fn update_clocks(
             SongState::Playing
         };
         if state == SongState::Finished && clock.state != SongState::Finished {
-            finished.write(SongFinished { song: entity });
+            announce(&mut finished, &mut commands, SongFinished { song: entity });
         }
         clock.state = state;
     }

@@ -50,6 +50,7 @@ pub struct BeepSignal {
     pub first_beat: f64,
     /// Length of the signal in samples.
     pub length: usize,
+    /// Samples per second, Hz.
     pub sample_rate: u32,
     /// Noise peak = beep amplitude / divisor; `None` = no noise.
     pub noise_divisor: Option<f64>,

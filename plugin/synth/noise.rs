@@ -6,6 +6,7 @@
 pub struct Noise(u64);
 
 impl Noise {
+    /// A source seeded with `seed`: the same seed gives the same values on every machine.
     pub fn new(seed: u64) -> Self {
         // xorshift must not start at 0; mixing the seed keeps nearby seeds unrelated.
         Self(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)

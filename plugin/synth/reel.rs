@@ -56,7 +56,9 @@ const TONIC: i32 = 62;
 
 /// The song and its exact beats.
 pub struct Composition {
+    /// The rendered tune, mono, normalised to a peak of 0.89.
     pub audio: Audio,
+    /// Every beat as [`reel_beats`] lists it: time in seconds and number in its bar.
     pub beats: Vec<ListedBeat>,
 }
 

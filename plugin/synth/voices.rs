@@ -6,12 +6,16 @@ use super::Noise;
 
 /// A mono buffer being rendered.
 pub struct Mix {
+    /// The notes added so far, summed (not clipped: the caller normalises).
     pub samples: Vec<f32>,
+    /// Samples per second, Hz.
     pub sample_rate: u32,
     noise: Noise,
 }
 
 impl Mix {
+    /// A silent buffer of `seconds` (rounded up to whole samples) at `sample_rate` Hz; `seed`
+    /// seeds the noise the snare and hi-hat use.
     pub fn new(seconds: f64, sample_rate: u32, seed: u64) -> Self {
         let len = (seconds * f64::from(sample_rate)).ceil() as usize;
         Self { samples: vec![0.0; len], sample_rate, noise: Noise::new(seed) }

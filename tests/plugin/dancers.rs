@@ -64,7 +64,7 @@ fn troupe_follows_the_song_with_beats_and_moves_reported() {
         app.update();
         let now = song_clock(&app, song).seconds();
         assert_controls_match_timeline(&app, song, &dancers);
-        for beat in app.world().resource::<Messages<BeatMessage>>().iter_current_update_messages() {
+        for beat in app.world().resource::<Messages<SongBeat>>().iter_current_update_messages() {
             assert!(
                 beat.time > previous && beat.time <= now,
                 "beat {} at {} outside ({previous}, {now}]",
@@ -291,4 +291,126 @@ fn the_timeline_cache_keeps_only_what_dancers_still_dance() {
         assert!(before.upgrade().is_none(), "the old timeline is gone");
     }
     assert!(lead.upgrade().is_none(), "character 1 was compiled anew");
+}
+
+/// Beats and moves announced in one update: `(beat indices, (dancer, move index) starts)`.
+fn announced(app: &App) -> (Vec<usize>, Vec<(Entity, usize)>) {
+    let beats = app.world().resource::<Messages<SongBeat>>().iter_current_update_messages().map(|b| b.index).collect();
+    let moves = app
+        .world()
+        .resource::<Messages<MoveStarted>>()
+        .iter_current_update_messages()
+        .map(|m| (m.dancer, m.dance_move.index))
+        .collect();
+    (beats, moves)
+}
+
+#[test]
+fn a_slow_frame_announces_what_it_played_and_a_seek_does_not() {
+    use bevy::time::TimeUpdateStrategy;
+    use std::time::Duration;
+
+    let mut app = app();
+    let (song, dancers, map) = troupe_scene(&mut app);
+    for _ in 0..60 {
+        app.update();
+    }
+    // A one-second hitch (a level load, a breakpoint): the song played on meanwhile.
+    let before = song_clock(&app, song).seconds();
+    app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs(1)));
+    app.update();
+    app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(crate::support::FRAME)));
+    let after = song_clock(&app, song).seconds();
+    assert!(after - before > 0.9, "the hitch played {before} -> {after}");
+    assert!(!song_clock(&app, song).jumped());
+    let (beats, moves) = announced(&app);
+    let played: Vec<usize> =
+        map.beats.iter().enumerate().filter(|(_, b)| b.time > before && b.time <= after).map(|(i, _)| i).collect();
+    assert!(played.len() >= 2, "{played:?}");
+    assert_eq!(beats, played, "every beat of the hitch is announced");
+    for &dancer in &dancers {
+        let timeline = app.world().get::<Choreography>(dancer).unwrap().timeline().unwrap().clone();
+        let expected: Vec<(Entity, usize)> = (timeline.move_index_at(before).map_or(0, |i| i + 1)
+            ..=timeline.move_index_at(after).unwrap())
+            .map(|i| (dancer, i))
+            .collect();
+        let got: Vec<(Entity, usize)> = moves.iter().copied().filter(|(d, _)| *d == dancer).collect();
+        assert_eq!(got, expected, "every move that started in the hitch is announced");
+    }
+    assert_controls_match_timeline(&app, song, &dancers);
+
+    // A seek of the same length skips what lies between: nothing of it is announced.
+    let from = song_clock(&app, song).seconds();
+    app.world_mut().get_mut::<SongPlayback>(song).unwrap().seek(from + 1.0);
+    app.update();
+    assert!(song_clock(&app, song).jumped());
+    assert_eq!(announced(&app), (Vec::new(), Vec::new()));
+}
+
+#[test]
+fn every_moment_is_a_message_and_an_event_on_its_entity() {
+    use std::sync::{Arc, Mutex};
+
+    let mut app = app();
+    let (song, dancers, _) = troupe_scene(&mut app);
+    let observed: Arc<Mutex<(Vec<usize>, Vec<(Entity, usize)>, Vec<(Entity, usize)>)>> = Arc::default();
+    let seen = observed.clone();
+    app.world_mut().entity_mut(song).observe(move |beat: On<SongBeat>| seen.lock().unwrap().0.push(beat.index));
+    for &dancer in &dancers {
+        let (starts, ends) = (observed.clone(), observed.clone());
+        app.world_mut().entity_mut(dancer).observe(move |started: On<MoveStarted>| {
+            starts.lock().unwrap().1.push((started.event_target(), started.dance_move.index));
+        });
+        app.world_mut().entity_mut(dancer).observe(move |ended: On<MoveEnded>| {
+            ends.lock().unwrap().2.push((ended.dancer, ended.dance_move.index));
+        });
+    }
+    let (mut beats, mut starts, mut ends) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..300 {
+        app.update();
+        let (b, s) = announced(&app);
+        beats.extend(b);
+        starts.extend(s);
+        let world = app.world();
+        ends.extend(
+            world
+                .resource::<Messages<MoveEnded>>()
+                .iter_current_update_messages()
+                .map(|m| (m.dancer, m.dance_move.index)),
+        );
+    }
+    assert!(beats.len() >= 8 && starts.len() >= 8 && ends.len() >= 8);
+    let observed = observed.lock().unwrap();
+    assert_eq!((&observed.0, &observed.1, &observed.2), (&beats, &starts, &ends));
+}
+
+#[test]
+fn a_dancer_whose_legs_change_gets_a_skeleton_of_the_new_size() {
+    let mut app = app();
+    let (song, dancers, _) = troupe_scene(&mut app);
+    for _ in 0..10 {
+        app.update();
+    }
+    let rig = |app: &App| app.world().get::<bevy_music_dance::dance::DancerRig>(dancers[0]).unwrap().clone();
+    let old = rig(&app);
+    app.world_mut().get_mut::<Dancer>(dancers[0]).unwrap().leg_length = 0.6;
+    for _ in 0..3 {
+        app.update();
+    }
+    let new = rig(&app);
+    assert_eq!(new.rig.skeleton().dims.leg, 0.6);
+    assert!(old.joints.iter().all(|&joint| app.world().get_entity(joint).is_err()), "the old joints are gone");
+    for (&joint, spec) in new.joints.iter().zip(&new.rig.skeleton().joints) {
+        assert_eq!(app.world().get::<Name>(joint).unwrap().as_str(), spec.name);
+    }
+    // Posed with the new rig, and its joint entities carry that pose.
+    let controls = app.world().get::<DancerControls>(dancers[0]).unwrap().0;
+    let mut expected = vec![bevy_music_dance::motion::JointTransform::IDENTITY; new.joints.len()];
+    new.rig.solve_local_into(&controls, &mut expected);
+    assert_eq!(app.world().get::<DancerPose>(dancers[0]).unwrap().0, expected);
+    for (&joint, local) in new.joints.iter().zip(&expected) {
+        let transform = app.world().get::<Transform>(joint).unwrap();
+        assert!((transform.translation - Vec3::from_array(local.translation.to_array())).length() < 1e-6);
+    }
+    assert!(song_clock(&app, song).is_playing());
 }

@@ -7,5 +7,6 @@ mod clock;
 mod dancers;
 mod hot_reload;
 mod named_character;
+mod reflection;
 mod script_warnings;
 mod support;

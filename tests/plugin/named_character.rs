@@ -170,3 +170,26 @@ fn the_baked_gltf_character_dances_when_given_to_a_dancer() {
         assert_joints_follow(&app, &bound, &local, t);
     }
 }
+
+#[test]
+fn a_child_added_before_the_scene_does_not_leave_the_dancer_bound_to_nothing() {
+    let mut app = app();
+    let dancer = named_dancer(&mut app);
+    // The game gives the dancer a child of its own (a shadow, a name tag) before the scene loads.
+    app.world_mut().spawn((Name::new("Shadow"), Transform::default(), ChildOf(dancer)));
+    for _ in 0..5 {
+        app.update();
+    }
+    assert!(app.world().get::<ControlNodes>(dancer).is_none(), "nothing to bind yet");
+    // The scene arrives: its nodes are bound.
+    let rig = Rig::default();
+    spawn_scene(&mut app, dancer, &rig);
+    update_until(&mut app, 5, |app| app.world().get::<ControlNodes>(dancer).is_some());
+    let bound = bound_joints(&app, dancer);
+    assert_eq!(bound.iter().filter(|e| **e == Entity::PLACEHOLDER).count(), 2, "only the ears are missing");
+    for _ in 0..30 {
+        app.update();
+    }
+    let (t, _, local) = expected_pose(&app, dancer, &rig);
+    assert_joints_follow(&app, &bound, &local, t);
+}

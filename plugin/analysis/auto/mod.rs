@@ -50,7 +50,9 @@ pub struct AutoParams {
     pub window_seconds: f64,
     /// Log-frequency filterbank: lowest/highest frequency (Hz) and bands per octave.
     pub min_hz: f64,
+    /// Highest frequency of the filterbank, Hz (capped at half the sample rate).
     pub max_hz: f64,
+    /// Filterbank bands per octave.
     pub bands_per_octave: f64,
     /// Upper edge of the bass bands used for the bar phase, Hz.
     pub bass_max_hz: f64,
@@ -62,12 +64,15 @@ pub struct AutoParams {
     pub onset_latency: f64,
     /// Tempo range searched, BPM.
     pub min_bpm: f64,
+    /// Fastest tempo searched, BPM (above `min_bpm`).
     pub max_bpm: f64,
     /// Log-Gaussian tempo prior: centre (BPM) and width (octaves).
     pub prior_bpm: f64,
+    /// Standard deviation of the tempo prior, octaves.
     pub prior_octaves: f64,
     /// Tempogram window and hop, seconds.
     pub tempo_window_seconds: f64,
+    /// Hop between tempogram windows, seconds.
     pub tempo_hop_seconds: f64,
     /// Cost of a one-octave local tempo change between tempogram windows.
     pub tempo_change_penalty: f64,
@@ -77,9 +82,13 @@ pub struct AutoParams {
     pub triple_meter_bias: f32,
     /// Dynamics curve rate (Hz), level width (LU), extremes listed, span size.
     pub dynamics_rate: f64,
+    /// Width of one dynamics level in LU; level 3 is the song's integrated loudness ± half a step.
     pub level_step_lu: f64,
+    /// How many loudest and softest moments to list.
     pub dynamics_extremes: usize,
+    /// Least change of the short-term loudness, LU, that makes a crescendo or decrescendo span.
     pub span_min_lu: f64,
+    /// Least length of a crescendo or decrescendo span, seconds.
     pub span_min_seconds: f64,
 }
 

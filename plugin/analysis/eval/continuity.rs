@@ -8,9 +8,13 @@ pub const PERIOD_THRESHOLD: f64 = 0.175;
 /// The four continuity scores of one song.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Continuity {
+    /// Correct metrical level, longest continuous correct segment (CMLc), 0..=1.
     pub cml_c: f64,
+    /// Correct metrical level, all correct beats, continuity not required (CMLt), 0..=1.
     pub cml_t: f64,
+    /// Any allowed metrical level, longest continuous correct segment (AMLc), 0..=1.
     pub aml_c: f64,
+    /// Any allowed metrical level, all correct beats, continuity not required (AMLt), 0..=1.
     pub aml_t: f64,
 }
 

@@ -23,6 +23,7 @@ pub const F_MEASURE_WINDOW: f64 = 0.07;
 /// The standard scores of one song.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BeatScores {
+    /// F-measure of the beats matched within ±[`F_MEASURE_WINDOW`] seconds, 0..=1.
     pub f_measure: f64,
     /// Correct metrical level, continuity not required (CMLt).
     pub cml_t: f64,

@@ -66,7 +66,9 @@ impl Default for GrooveSettings {
 /// A compiled mapping script.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GrooveTimeline {
+    /// The dancer's moves and control tracks, as the Celtic compiler makes them.
     pub timeline: Timeline,
+    /// The scene objects (drums, drumsticks) and their throws.
     pub scene: SceneMotion,
     /// The seed RANDOM used (report it to reproduce the dance).
     pub seed: u64,

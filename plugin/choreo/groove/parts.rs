@@ -9,6 +9,7 @@ use crate::motion::ControlId;
 /// Body-part names and the controls they move (case-insensitive).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PartNames {
+    /// Name → control pairs; a later pair for the same name overrides an earlier one.
     pub names: Vec<(String, ControlId)>,
 }
 

@@ -16,8 +16,11 @@ const ARM_REACH: f32 = 0.96;
 /// A drum: the centre of its head (the surface hit), stage space, and the head's radius.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DrumObject {
+    /// The scene name a DRUM mapping or `DRUM_NAME` gives (matched case-insensitively).
     pub name: String,
+    /// The centre of the drum head, stage space in metres.
     pub top: Vec3,
+    /// The drum head's radius, metres.
     pub radius: f32,
 }
 
@@ -32,7 +35,9 @@ impl DrumObject {
 /// An object held in a hand at the start (a drumstick group).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct HeldObject {
+    /// The scene name a THROW mapping gives (matched case-insensitively).
     pub name: String,
+    /// The hand holding it at the start.
     pub side: Side,
 }
 
@@ -40,7 +45,9 @@ pub struct HeldObject {
 /// throwing hand.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SceneObjects {
+    /// The drums standing in the scene.
     pub drums: Vec<DrumObject>,
+    /// The objects in the dancer's hands at the start.
     pub held: Vec<HeldObject>,
     /// From the grip to the tip of a drumstick, metres.
     pub stick_length: f32,
@@ -78,12 +85,14 @@ pub struct Grip {
     pub shoulders: [Vec3; 2],
     /// The farthest a hand is sent from its shoulder.
     pub reach: f32,
+    /// From the grip to the tip of a drumstick, metres.
     pub stick_length: f32,
     /// A held object's orientation in the torso's frame (+Z along the stick), `[left, right]`.
     pub held: [Quat; 2],
 }
 
 impl Grip {
+    /// The grip of the built-in skeleton for a body of `dims` holding sticks `stick_length` metres long.
     pub fn new(dims: &BodyDims, stick_length: f32) -> Self {
         let skeleton = Skeleton::built_in(*dims);
         let rest = |j: JointId| skeleton.joints[j.index()].rest_offset;
@@ -155,10 +164,15 @@ impl Grip {
 /// `catch` (stage space, where the hand is at those moments).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ThrownFlight {
+    /// When it flies (song seconds), how high and how many turns it spins.
     pub flight: Flight,
+    /// The hand that throws and catches it.
     pub side: Side,
+    /// Where the hand is at release, stage space in metres.
     pub release: Vec3,
+    /// Where the hand is at the catch, stage space in metres.
     pub catch: Vec3,
+    /// The object's orientation as it leaves the hand, stage space.
     pub release_rotation: Quat,
     /// The axis it spins about (the dancer's left at release: end over end).
     pub spin_axis: Vec3,
@@ -167,12 +181,16 @@ pub struct ThrownFlight {
 /// What an object is.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum ObjectKind {
+    /// A drum, standing still.
     Drum {
+        /// The centre of the drum head, stage space in metres.
         top: Vec3,
+        /// The drum head's radius, metres.
         radius: f32,
     },
     /// In a hand (`side` at the start) except while thrown.
     Held {
+        /// The hand holding it at the start.
         side: Side,
     },
 }
@@ -180,23 +198,31 @@ pub enum ObjectKind {
 /// One scene object and its flights, in time order.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ObjectTrack {
+    /// The object's scene name.
     pub name: String,
+    /// A drum or a held object.
     pub kind: ObjectKind,
+    /// Its throws, sorted by start time; empty for a drum.
     pub flights: Vec<ThrownFlight>,
 }
 
 /// An object's pose at one moment, stage space.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ObjectPose {
+    /// Where the object is, metres: a drum's head centre, the hand (wrist) holding it, or along its flight.
     pub position: Vec3,
+    /// Its orientation; a held object's +Z points along the stick.
     pub rotation: Quat,
+    /// The object is thrown and in the air.
     pub in_flight: bool,
 }
 
 /// Every scene object of a compiled groove.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SceneMotion {
+    /// Where hands and sticks are, to put held objects in the hands.
     pub grip: Grip,
+    /// The drums first, then the held objects (including those a THROW added).
     pub objects: Vec<ObjectTrack>,
 }
 

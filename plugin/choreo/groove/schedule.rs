@@ -12,8 +12,11 @@ use crate::synth::Noise;
 /// (`start..next`) or, for a two-beat move, two (`start..next..after`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Occurrence {
+    /// When the attribute occurs, song seconds.
     pub start: f64,
+    /// One beat later, song seconds: the end of a one-beat move.
     pub next: f64,
+    /// Two beats later, song seconds: the end of a two-beat move.
     pub after: f64,
 }
 
@@ -83,14 +86,18 @@ pub fn random_runs(count: usize, candidates: usize, noise: &mut Noise) -> Vec<(u
 pub struct RandomPick {
     /// Index of the interval in the plan.
     pub interval: usize,
+    /// The attribute of the RANDOM block the run belongs to.
     pub attribute: MusicAttribute,
     /// The run's time span, seconds: from its first occurrence (the interval's start for
     /// the first run) to the next run's first occurrence (the interval's end for the last).
     pub start: f64,
+    /// The end of the run's time span, seconds.
     pub end: f64,
     /// Index of the candidate in the mapping's moves, with its name and part.
     pub choice: usize,
+    /// The candidate's canonical move name (`HEADBOB`).
     pub name: String,
+    /// The scene name of the body part that performs it.
     pub part: String,
 }
 

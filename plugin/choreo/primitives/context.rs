@@ -36,6 +36,7 @@ pub struct Tracks {
 pub struct MoveContext<'a> {
     /// Start and end of the motion in song seconds (after rests).
     pub start: f64,
+    /// The end of the motion, song seconds (after rests).
     pub end: f64,
     /// The leg it was resolved to (`None` for whole-body moves, or both feet).
     pub leg: Option<Side>,
@@ -44,9 +45,11 @@ pub struct MoveContext<'a> {
     pub level: u8,
     /// `TURN: Left|Right N`.
     pub turn: Option<TurnSpec>,
+    /// The dancer's body lengths, metres: distances scale with `dims.leg`.
     pub dims: &'a BodyDims,
     /// The dancer's state once every earlier-starting move has been laid down.
     pub state: &'a mut FootState,
+    /// The dancer's control tracks the move appends its motions to.
     pub tracks: &'a mut Tracks,
 }
 

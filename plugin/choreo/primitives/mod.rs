@@ -41,6 +41,8 @@ pub trait PrimitiveMotion: Send + Sync {
     fn slides_foot(&self) -> bool {
         false
     }
+    /// Lays the move down: reads the state at its start from `ctx`, appends its motions to
+    /// `ctx.tracks` and updates `ctx.state`. An `Err` message skips the move with a warning.
     fn apply(&self, ctx: &mut MoveContext<'_>) -> Result<(), String>;
 }
 

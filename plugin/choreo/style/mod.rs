@@ -19,7 +19,9 @@ use serde::{Deserialize, Serialize};
 /// Which foot of the Celtic position: the one in front or the one behind.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum FootRole {
+    /// The foot in front when the move starts.
     Front,
+    /// The foot behind when the move starts.
     Back,
 }
 
@@ -88,7 +90,9 @@ pub struct Routine {
 /// A name looked up in a catalog.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum CatalogEntry<'a> {
+    /// The name is a primitive's.
     Primitive(&'a Primitive),
+    /// The name is a built-in routine's.
     Routine(&'a Routine),
 }
 
@@ -111,7 +115,9 @@ pub struct StyleCatalog {
     /// `Front` and `Back` are always accepted. Empty: any scene name (hip-hop).
     #[serde(default)]
     pub body_parts: Vec<String>,
+    /// The style's primitives; each needs its motion code registered under its canonical name.
     pub primitives: Vec<Primitive>,
+    /// The style's built-in routines, written in terms of its primitives.
     #[serde(default)]
     pub routines: Vec<Routine>,
 }

@@ -12,6 +12,7 @@ pub const HOP_PER_LEVEL: f32 = 0.045;
 pub const SHORT_HOP_PER_LEVEL: f32 = 0.025;
 /// HopForward apex and forward travel per level, × leg length.
 pub const HOP_FORWARD_HEIGHT_PER_LEVEL: f32 = 0.035;
+/// HopForward's forward travel of the free feet per level, × leg length.
 pub const HOP_FORWARD_DISTANCE_PER_LEVEL: f32 = 0.03;
 /// Knee dip before take-off, × leg length.
 const DIP: f32 = 0.04;

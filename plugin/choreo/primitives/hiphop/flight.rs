@@ -9,7 +9,9 @@ pub const GRAVITY: f64 = 9.81;
 /// One flight of a thrown object: it leaves the hand at `start` and is caught at `end`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Flight {
+    /// When the object leaves the hand, song seconds.
     pub start: f64,
+    /// When it is caught again, song seconds.
     pub end: f64,
     /// Apex above the release point, metres.
     pub height: f32,

@@ -14,13 +14,18 @@ use crate::motion::{BodyDims, ControlId, Side};
 pub enum PartKind {
     /// The locator or the upper body: the whole body moves.
     Body,
+    /// A leg control (`LeftLegCtrl`, `RightLegCtrl`): the foot moves.
     Foot(Side),
+    /// An arm control: the hand moves, relative to its shoulder.
     Arm(Side),
+    /// The head control.
     Head,
+    /// An ear control.
     Ear(Side),
 }
 
 impl PartKind {
+    /// The kind of `control`.
     pub fn of(control: ControlId) -> Self {
         match control {
             ControlId::Locator | ControlId::UpperBody => PartKind::Body,

@@ -27,10 +27,13 @@ pub struct MoveRequest<'a> {
     /// Start, the beat between the two halves of a two-beat move (`end` for a one-beat
     /// move), and end, in song seconds.
     pub start: f64,
+    /// The beat between the two halves of a two-beat move, song seconds (`end` for a one-beat move).
     pub mid: f64,
+    /// The end of the performance, song seconds.
     pub end: f64,
     /// Dynamics level 1..=5, fixed at the move's start: distances scale by `level / 3`.
     pub level: u8,
+    /// The dancer's body lengths, metres.
     pub dims: &'a BodyDims,
     /// The second of an alternating pair (`UPDOWNTYPE alternate`): the opposite phase.
     pub inverted: bool,
@@ -56,7 +59,9 @@ impl MoveRequest<'_> {
 /// is, if any (TowardsDrum, TapUp…).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Segment {
+    /// The minor primitive's canonical name (`TOWARDSDRUM`); `None` for a major's own piece (Bend, UpDown…).
     pub minor: Option<&'static str>,
+    /// The offset the piece moves the part's layer through, and when.
     pub motion: OffsetMotion,
 }
 

@@ -36,6 +36,7 @@ pub enum Minor {
 }
 
 impl Minor {
+    /// Every minor primitive, in alphabetical order.
     pub const ALL: [Minor; 9] = [
         Minor::AwayDrum,
         Minor::DownHead,
@@ -131,19 +132,34 @@ impl GroovePrimitive for Minor {
 /// The major primitives a `.groove` script names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Major {
+    /// `BEND`, two beats: forward and down over the first beat, back up over the second.
     Bend,
+    /// `DRUM: arm, drum`, two beats: TowardsDrum (the stick tip lands on the drum on the second
+    /// beat), then AwayDrum. Arms only.
     Drum,
+    /// `HEADBOB`, two beats: a small nod, DownHead then UpHead.
     HeadBob,
+    /// `JUMP`, one beat: knee dip, flight, landing dip. On the body a whole-body jump; on
+    /// another part a hop of that part.
     Jump,
+    /// `LIFT`, one beat: the part raised and back down in an arc (rotational parts tip up).
     Lift,
+    /// `SWAY`, one beat: from one side to the other, dipping through the middle; each sway goes
+    /// the other way.
     Sway,
+    /// `TAP`, two beats: TapUp (a foot rocks back onto its heel), then TapDown.
     Tap,
+    /// `THROW: arm, object`, one beat: LimbUp, the object's flight, LimbDown. Arms only.
     ThrowObject,
+    /// `TWIST`, one beat: turned about +Y by 30° at level 3 and back, outwards for a sided part.
     Twist,
+    /// `UPDOWN`, two beats: from the low pose up over the first beat, down over the second
+    /// (`UPDOWNTYPE alternate`: the second part starts high).
     UpDown,
 }
 
 impl Major {
+    /// Every major primitive, in alphabetical order.
     pub const ALL: [Major; 10] = [
         Major::Bend,
         Major::Drum,
