@@ -22,6 +22,7 @@ use crate::script::{
 /// A resolved master script: every character with its resolved dance.
 #[derive(Asset, TypePath, Clone, Debug)]
 pub struct Troupe {
+    /// Every character with its dance, resolved with the routines the MAPPING names.
     pub plan: TroupePlan,
     /// Warnings, rendered with their source lines.
     pub warnings: Vec<String>,
@@ -30,26 +31,43 @@ pub struct Troupe {
 /// A resolved sequence script used on its own (no master script, no user routines).
 #[derive(Asset, TypePath, Clone, Debug)]
 pub struct DanceScript {
+    /// The resolved sequence: segments, moves and rests.
     pub plan: DancePlan,
+    /// Warnings, rendered with their source lines.
     pub warnings: Vec<String>,
 }
 
 /// A resolved hip-hop mapping script (`.groove`).
 #[derive(Asset, TypePath, Clone, Debug)]
 pub struct GrooveScript {
+    /// The resolved mapping: which primitives go on strong and weak beats, per part.
     pub plan: GroovePlan,
+    /// Warnings, rendered with their source lines.
     pub warnings: Vec<String>,
 }
 
 /// A script that did not resolve: every error, rendered with file, line, column and caret.
 #[derive(Debug, thiserror::Error)]
 pub enum ScriptLoadError {
+    /// The file could not be read.
     #[error(transparent)]
     Read(#[from] AssetReadError),
+    /// The file is not UTF-8 text.
     #[error("script '{file}' is not UTF-8 text: {source}")]
-    NotText { file: String, source: std::string::FromUtf8Error },
+    NotText {
+        /// The script's asset path.
+        file: String,
+        /// Where the bytes stop being UTF-8.
+        source: std::string::FromUtf8Error,
+    },
+    /// The script has errors.
     #[error("{rendered}")]
-    Invalid { file: String, rendered: String },
+    Invalid {
+        /// The script's asset path.
+        file: String,
+        /// Every error, with file, line, column, the source line and a caret.
+        rendered: String,
+    },
 }
 
 /// Loads `.troupe` master scripts.
@@ -60,9 +78,13 @@ pub struct TroupeLoader {
 
 /// A script that resolves on its own, with no other files: `.dance` and `.groove`.
 pub trait StandaloneScript: Asset + Sized {
+    /// What resolving the script gives.
     type Plan;
+    /// The file extension the loader claims, without the dot.
     const EXTENSION: &'static str;
+    /// Parses and resolves the text of `file` with the app's styles.
     fn resolve(file: &str, text: &str, styles: &StyleRegistry) -> Resolved<Self::Plan>;
+    /// The asset, from a resolved plan and its rendered warnings.
     fn new(plan: Self::Plan, warnings: Vec<String>) -> Self;
 }
 

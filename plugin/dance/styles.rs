@@ -16,6 +16,7 @@ use crate::choreo::{PrimitiveMotion, PrimitiveRegistry};
 #[derive(Resource, Clone)]
 pub struct DanceStyles {
     styles: SharedStyles,
+    /// The motion of every sequence-script primitive, by canonical name (the Celtic compiler's).
     pub primitives: Arc<PrimitiveRegistry>,
     /// The hip-hop system's primitives (mapped onto beats by `.groove` scripts).
     pub grooves: Arc<GrooveRegistry>,

@@ -57,6 +57,7 @@ impl TimelineCache {
         self.timelines.len()
     }
 
+    /// Whether no timeline is compiled.
     pub fn is_empty(&self) -> bool {
         self.timelines.is_empty()
     }

@@ -34,8 +34,10 @@ pub struct SongLoader;
 /// Why a song did not load.
 #[derive(Debug, thiserror::Error)]
 pub enum SongLoadError {
+    /// The file could not be read.
     #[error(transparent)]
     Read(#[from] AssetReadError),
+    /// The file is not audio the decoders know (or is broken).
     #[error(transparent)]
     Decode(#[from] DecodeError),
 }

@@ -33,10 +33,17 @@ pub struct BeatMapLoader;
 /// Why a beat map did not load.
 #[derive(Debug, thiserror::Error)]
 pub enum BeatMapLoadError {
+    /// The file could not be read.
     #[error(transparent)]
     Read(#[from] AssetReadError),
+    /// The file is not a beat map in RON.
     #[error("invalid beat map '{file}': {source}")]
-    Ron { file: String, source: ron::error::SpannedError },
+    Ron {
+        /// The file's asset path.
+        file: String,
+        /// Where and why RON parsing failed.
+        source: ron::error::SpannedError,
+    },
 }
 
 impl AssetLoader for BeatMapLoader {
