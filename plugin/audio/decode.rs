@@ -68,25 +68,99 @@ fn decode_wav(bytes: &[u8]) -> Result<DecodedSong, String> {
     if !SAMPLE_RATES.contains(&spec.sample_rate) {
         return Err(format!("unsupported sample rate {} Hz", spec.sample_rate));
     }
+    check_sample_format(spec)?;
     let expected = reader.len() as usize;
-    let interleaved = read_samples(reader, spec)?;
-    if interleaved.len() < expected {
-        return Err(format!("truncated data: {} of {} samples present", interleaved.len(), expected));
-    }
-    if interleaved.is_empty() {
+    let channels = usize::from(spec.channels);
+    let packed =
+        block_align(bytes).is_some_and(|align| usize::from(align) * 8 == channels * usize::from(spec.bits_per_sample));
+    let (audio, frames) = if packed {
+        // The usual file: samples stored in as many bytes as they have bits. Read straight from
+        // the data chunk, into what kira plays and the mono mix, with no buffer in between.
+        let data = &bytes[reader.into_inner().position() as usize..];
+        let width = usize::from(spec.bits_per_sample / 8);
+        let present = (data.len() / width).min(expected);
+        if present < expected {
+            return Err(format!("truncated data: {present} of {expected} samples present"));
+        }
+        let sample = |index: usize| read_sample(&data[index * width..(index + 1) * width], spec);
+        from_samples(expected / channels, channels, spec.sample_rate, sample)
+    } else {
+        // Samples in wider containers (WAVE_FORMAT_EXTENSIBLE): hound knows the layout.
+        let interleaved = read_samples(reader, spec)?;
+        if interleaved.len() < expected {
+            return Err(format!("truncated data: {} of {} samples present", interleaved.len(), expected));
+        }
+        from_samples(expected / channels, channels, spec.sample_rate, |index| interleaved[index])
+    };
+    if frames.is_empty() {
         return Err("the file holds no samples".into());
     }
-    let channels = usize::from(spec.channels);
-    let audio = Audio::from_interleaved(&interleaved, channels, spec.sample_rate);
-    let frames: Arc<[Frame]> = match channels {
-        1 => audio.samples.iter().map(|&s| Frame { left: s, right: s }).collect(),
-        2 => interleaved.chunks_exact(2).map(|f| Frame { left: f[0], right: f[1] }).collect(),
-        // Surround layouts differ between files; a centred mix is the safe stereo image.
-        _ => audio.samples.iter().map(|&s| Frame { left: s, right: s }).collect(),
-    };
     let sound =
         StaticSoundData { sample_rate: spec.sample_rate, frames, settings: StaticSoundSettings::new(), slice: None };
     Ok(DecodedSong { audio, sound })
+}
+
+/// The mono mix and the stereo frames of `length` frames of `channels` channels, sample
+/// `index` of the interleaved stream being `sample(index)`.
+fn from_samples(
+    length: usize,
+    channels: usize,
+    sample_rate: u32,
+    sample: impl Fn(usize) -> f32,
+) -> (Audio, Arc<[Frame]>) {
+    let frame = |i: usize| match channels {
+        1 => Frame { left: sample(i), right: sample(i) },
+        2 => Frame { left: sample(2 * i), right: sample(2 * i + 1) },
+        // Surround layouts differ between files; a centred mix is the safe stereo image.
+        _ => {
+            let mono = (0..channels).map(|c| sample(i * channels + c)).sum::<f32>() / channels as f32;
+            Frame { left: mono, right: mono }
+        }
+    };
+    // Collected from ranges, so each buffer is allocated once at its final size.
+    let frames: Arc<[Frame]> = (0..length).map(frame).collect();
+    let samples = frames.iter().map(|f| 0.5 * (f.left + f.right)).collect();
+    (Audio::new(samples, sample_rate), frames)
+}
+
+/// The sample sizes the decoder reads.
+fn check_sample_format(spec: hound::WavSpec) -> Result<(), String> {
+    match spec.sample_format {
+        hound::SampleFormat::Float if spec.bits_per_sample != 32 => {
+            Err(format!("unsupported float sample size {} bits", spec.bits_per_sample))
+        }
+        hound::SampleFormat::Int if !(8..=32).contains(&spec.bits_per_sample) => {
+            Err(format!("unsupported integer sample size {} bits", spec.bits_per_sample))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// One little-endian sample as `f32` in -1..=1 (8-bit WAV samples are unsigned).
+fn read_sample(bytes: &[u8], spec: hound::WavSpec) -> f32 {
+    match (spec.sample_format, bytes.len()) {
+        (hound::SampleFormat::Float, _) => {
+            let s = f32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]);
+            if s.is_finite() { s } else { 0.0 }
+        }
+        (_, 1) => (f32::from(bytes[0]) - 128.0) / 128.0,
+        (_, 2) => f32::from(i16::from_le_bytes([bytes[0], bytes[1]])) / 32768.0,
+        (_, 3) => (i32::from_le_bytes([0, bytes[0], bytes[1], bytes[2]]) >> 8) as f32 / 8_388_608.0,
+        _ => (f64::from(i32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]])) / 2_147_483_648.0) as f32,
+    }
+}
+
+/// The `fmt ` chunk's block alignment (bytes per frame), walking the RIFF chunks.
+fn block_align(bytes: &[u8]) -> Option<u16> {
+    let mut at = 12;
+    while at + 8 <= bytes.len() {
+        let size = u32::from_le_bytes(bytes[at + 4..at + 8].try_into().ok()?) as usize;
+        if &bytes[at..at + 4] == b"fmt " {
+            return bytes.get(at + 20..at + 22).map(|b| u16::from_le_bytes([b[0], b[1]]));
+        }
+        at = at.checked_add(8 + size + size % 2)?;
+    }
+    None
 }
 
 /// Reads every sample as `f32` in -1..=1, stopping at the first unreadable one
@@ -95,15 +169,9 @@ fn read_samples(mut reader: hound::WavReader<Cursor<&[u8]>>, spec: hound::WavSpe
     let mut out = Vec::with_capacity(reader.len() as usize);
     match spec.sample_format {
         hound::SampleFormat::Float => {
-            if spec.bits_per_sample != 32 {
-                return Err(format!("unsupported float sample size {} bits", spec.bits_per_sample));
-            }
             out.extend(reader.samples::<f32>().map_while(Result::ok).map(|s| if s.is_finite() { s } else { 0.0 }));
         }
         hound::SampleFormat::Int => {
-            if !(8..=32).contains(&spec.bits_per_sample) {
-                return Err(format!("unsupported integer sample size {} bits", spec.bits_per_sample));
-            }
             let scale = 1.0 / (1u64 << (spec.bits_per_sample - 1)) as f64;
             out.extend(reader.samples::<i32>().map_while(Result::ok).map(|s| (f64::from(s) * scale) as f32));
         }
@@ -179,6 +247,31 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn samples_in_wider_containers_decode_too() {
+        // 24-bit samples stored in 4 bytes (WAVE_FORMAT_EXTENSIBLE), as some recorders write them.
+        let spec = hound::WavSpec {
+            channels: 2,
+            sample_rate: 48_000,
+            bits_per_sample: 24,
+            sample_format: hound::SampleFormat::Int,
+        };
+        let mut buf = Cursor::new(Vec::new());
+        let mut w =
+            hound::WavWriter::new_with_spec_ex(&mut buf, hound::WavSpecEx { spec, bytes_per_sample: 4 }).unwrap();
+        for i in 0..1000 {
+            w.write_sample(i * 4000).unwrap();
+            w.write_sample(-i * 4000).unwrap();
+        }
+        w.finalize().unwrap();
+        let song = decode_song(&buf.into_inner(), "wide.wav").unwrap();
+        assert_eq!(song.sound.frames.len(), 1000);
+        let expected = 500.0 * 4000.0 / 8_388_608.0;
+        assert!((song.sound.frames[500].left - expected).abs() < 1e-6);
+        assert!((song.sound.frames[500].right + expected).abs() < 1e-6);
+        assert!(song.audio.samples[500].abs() < 1e-6);
     }
 
     #[test]

@@ -169,11 +169,13 @@ fn chord(root: usize) -> [f32; 3] {
     [0, 2, 4].map(|third| note_freq(scale_note(degree + third) - 12))
 }
 
-fn note_freq(midi: i32) -> f32 {
+/// The frequency of MIDI note `midi`, Hz (A4 = 69 = 440 Hz).
+pub(super) fn note_freq(midi: i32) -> f32 {
     440.0 * 2f32.powf((midi - 69) as f32 / 12.0)
 }
 
-fn normalise(samples: &mut [f32], peak: f32) {
+/// Scales `samples` so the loudest is `peak`.
+pub(super) fn normalise(samples: &mut [f32], peak: f32) {
     let max = samples.iter().fold(0.0f32, |m, s| m.max(s.abs()));
     if max > 0.0 {
         let scale = peak / max;
