@@ -28,6 +28,10 @@ pub struct TimelineKey {
     offset_bits: u64,
     leg_bits: u32,
     dynamics: Option<bool>,
+    /// The settings compiling reads (`f64::to_bits` of the START frame rate).
+    fps_bits: u64,
+    snap_starts: bool,
+    seed: u64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -89,8 +93,10 @@ pub(crate) fn forget_changed_scripts(
 }
 
 /// Whether anything a timeline depends on changed this frame (scripts, beat maps,
-/// dancers, songs' beat sources): otherwise assigning timelines is skipped.
+/// dancers, songs' beat sources, the plugin's settings): otherwise assigning timelines is
+/// skipped.
 pub(crate) fn timelines_may_change(
+    settings: Res<MusicDanceSettings>,
     mut troupes: MessageReader<AssetEvent<Troupe>>,
     mut dances: MessageReader<AssetEvent<DanceScript>>,
     mut grooves: MessageReader<AssetEvent<GrooveScript>>,
@@ -100,7 +106,7 @@ pub(crate) fn timelines_may_change(
 ) -> bool {
     // Read every reader (no short-circuit), so old events are not seen again next frame.
     let events = troupes.read().count() + dances.read().count() + grooves.read().count() + beat_maps.read().count();
-    events > 0 || !dancers.is_empty() || !songs.is_empty()
+    events > 0 || !dancers.is_empty() || !songs.is_empty() || settings.is_changed()
 }
 
 /// Gives every dancer the timeline for its current key, compiling it once if needed.
@@ -147,6 +153,9 @@ pub(crate) fn assign_timelines(
             offset_bits: dancer.offset_beats.to_bits(),
             leg_bits: dancer.leg_length.to_bits(),
             dynamics: dancer.dynamics,
+            fps_bits: settings.start_frame_rate.to_bits(),
+            snap_starts: settings.snap_starts,
+            seed: settings.seed,
         };
         let cached = cache.timelines.contains_key(&key);
         if cached && choreography.key.as_ref() == Some(&key) {

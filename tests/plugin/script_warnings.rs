@@ -49,3 +49,15 @@ fn with_snapping_off_the_thesis_s_exact_frame_is_kept_and_still_reported() {
     assert!((start - 21.0).abs() < 1e-9, "frame 505 at 24 fps: {start}");
     assert!(messages[0].ends_with("write START 501 or START BEAT 41"), "{messages:?}");
 }
+
+#[test]
+fn changing_the_settings_at_run_time_recompiles_the_dance() {
+    let mut app = app();
+    let (start, _, _) = off_grid_dancer(&mut app);
+    assert!((start - 21.0).abs() > 0.1, "snapped: {start}");
+    app.world_mut().resource_mut::<MusicDanceSettings>().snap_starts = false;
+    let mut dancers = app.world_mut().query::<&Choreography>();
+    wait_until(&mut app, |app| {
+        dancers.iter(app.world()).any(|c| c.timeline().is_some_and(|t| (t.moves[0].start - 21.0).abs() < 1e-9))
+    });
+}
