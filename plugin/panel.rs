@@ -7,7 +7,7 @@ use bevy_egui::{EguiContexts, EguiPlugin, EguiPrimaryContextPass, egui};
 
 use crate::analysis::BeatMap;
 use crate::dance::{Choreography, Dancer, ScriptErrors};
-use crate::song::{BeatSource, SongClock, SongPlayback, SongPlayer};
+use crate::song::{BeatSource, SongClock, SongPlayback, SongPlayer, SongSpawnOrder};
 
 /// Adds the panel (and `EguiPlugin` if the app has none).
 #[derive(Default)]
@@ -30,12 +30,13 @@ impl Plugin for MusicDancePanelPlugin {
 fn draw_panel(
     mut contexts: EguiContexts,
     beat_maps: Res<Assets<BeatMap>>,
+    order: Res<SongSpawnOrder>,
     errors: Res<ScriptErrors>,
     mut songs: Query<(Entity, &SongPlayer, &SongClock, &mut SongPlayback)>,
     dancers: Query<(Entity, &Dancer, &Choreography)>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
-    let first_song = Dancer::first_song(songs.iter().map(|(song, ..)| song));
+    let first_song = order.first();
     egui::Window::new("Music dance").default_width(420.0).show(ctx, |ui| {
         for (song, player, clock, mut playback) in &mut songs {
             let map = match &player.beats {

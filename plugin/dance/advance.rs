@@ -7,7 +7,7 @@ use super::{Choreography, DanceOnHold, Dancer, DancerControls, MoveEnded, MoveRe
 use crate::announce::announce;
 use crate::choreo::{FootState, Timeline};
 use crate::motion::{BodyDims, Controls};
-use crate::song::{SongClock, SongPlayer};
+use crate::song::{SongClock, SongPlayer, SongSpawnOrder};
 
 /// How far a waiting dancer's toes turn out, radians.
 const WAITING_TURN_OUT: f32 = 0.25;
@@ -27,14 +27,15 @@ type DancingDancer =
 /// Samples each dancer's timeline at its song's time. Allocates nothing per frame.
 pub(crate) fn advance_dancers(
     mut commands: Commands,
-    songs: Query<(Entity, &SongClock), With<SongPlayer>>,
+    order: Res<SongSpawnOrder>,
+    songs: Query<&SongClock, With<SongPlayer>>,
     mut dancers: Query<DancingDancer, Without<DanceOnHold>>,
     mut started: MessageWriter<MoveStarted>,
     mut ended: MessageWriter<MoveEnded>,
 ) {
-    let first_song = Dancer::first_song(songs.iter().map(|(song, _)| song));
+    let first_song = order.first();
     for (entity, dancer, mut choreography, mut controls, feet) in &mut dancers {
-        let clock = dancer.followed_song(first_song).and_then(|song| songs.get(song).ok()).map(|(_, clock)| clock);
+        let clock = dancer.followed_song(first_song).and_then(|song| songs.get(song).ok());
         // Until it has a song and a compiled dance (the beat map may still be being
         // analysed) a dancer stands.
         let stand = |controls: &mut DancerControls| {

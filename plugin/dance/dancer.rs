@@ -32,7 +32,7 @@ pub struct Dancer {
     /// Overrides the script's `DYNAMICS: on|off`.
     pub dynamics: Option<bool>,
     /// The song entity to follow; `None` follows the first [`SongPlayer`](crate::song::SongPlayer)
-    /// (the one spawned first: the lowest entity).
+    /// spawned that is still there ([`SongSpawnOrder`](crate::song::SongSpawnOrder)).
     pub song: Option<Entity>,
     /// Leg length in metres: every distance of the dance scales with it.
     pub leg_length: f32,
@@ -75,14 +75,9 @@ impl Dancer {
         Self::new(DanceSource::Groove(script))
     }
 
-    /// The song entity this dancer follows, given the first song of the app (see [`Dancer::song`]).
+    /// The song entity this dancer follows, given the app's first song (see [`Dancer::song`]).
     pub fn followed_song(&self, first_song: Option<Entity>) -> Option<Entity> {
         self.song.or(first_song)
-    }
-
-    /// The song a dancer with no [`Dancer::song`] follows, among the app's song entities.
-    pub fn first_song(songs: impl IntoIterator<Item = Entity>) -> Option<Entity> {
-        songs.into_iter().min()
     }
 
     /// Starts `beats` beats later than the script says (a canon).

@@ -17,7 +17,7 @@ use crate::analysis::BeatMap;
 use crate::choreo::groove::SceneMotion;
 use crate::choreo::{CompileSettings, GrooveSettings, Timeline, compile, compile_groove, idle_warnings};
 use crate::script::{DancePlan, GroovePlan};
-use crate::song::{BeatSource, SongPlayer};
+use crate::song::{BeatSource, SongPlayer, SongSpawnOrder};
 
 /// What a timeline was compiled from.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -123,10 +123,11 @@ pub(crate) fn assign_timelines(
     dances: Res<Assets<DanceScript>>,
     grooves: Res<Assets<GrooveScript>>,
     beat_maps: Res<Assets<BeatMap>>,
+    order: Res<SongSpawnOrder>,
     songs: Query<(Entity, &SongPlayer)>,
     mut dancers: Query<(Entity, &Dancer, &mut Choreography, Option<&DanceProps>)>,
 ) {
-    let first_song = Dancer::first_song(songs.iter().map(|(song, _)| song));
+    let first_song = order.first();
     for (entity, dancer, mut choreography, props) in &mut dancers {
         let song = dancer.followed_song(first_song).and_then(|song| songs.get(song).ok());
         let Some((_, player)) = song else { continue };

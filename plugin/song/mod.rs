@@ -13,6 +13,7 @@ pub use auto_beats::{BeatMapOrigin, BeatMapReady};
 pub(crate) use auto_beats::{finish_beat_map_tasks, start_beat_map_tasks};
 pub use beat_map_asset::{BeatMapLoadError, BeatMapLoader};
 pub use output::{AudioOutput, AudioOutputMode, SILENT_BUFFER_FRAMES, SILENT_SAMPLE_RATE};
-pub use player::{BeatSource, SongClock, SongFinished, SongPlayback, SongPlayer, SongState};
+pub use player::{BeatSource, SongClock, SongFinished, SongPlayback, SongPlayer, SongSpawnOrder, SongState};
+pub(crate) use player::{add_to_spawn_order, remove_from_spawn_order};
 pub use plugin::SongPlugin;
 pub use systems::SongSound;

@@ -186,6 +186,34 @@ impl SongClock {
     }
 }
 
+/// Every [`SongPlayer`] entity in the order it was spawned (kept by observers): a dancer with
+/// no [`Dancer::song`](crate::dance::Dancer::song) follows the first.
+#[derive(Resource, Reflect, Clone, Debug, Default)]
+#[reflect(Resource, Debug, Clone, Default)]
+pub struct SongSpawnOrder(Vec<Entity>);
+
+impl SongSpawnOrder {
+    /// The song spawned first that is still there.
+    pub fn first(&self) -> Option<Entity> {
+        self.0.first().copied()
+    }
+
+    /// Every song, first spawned first.
+    pub fn songs(&self) -> &[Entity] {
+        &self.0
+    }
+}
+
+/// Adds a new song to the order.
+pub(crate) fn add_to_spawn_order(added: On<Add, SongPlayer>, mut order: ResMut<SongSpawnOrder>) {
+    order.0.push(added.entity);
+}
+
+/// Takes a removed song out of the order.
+pub(crate) fn remove_from_spawn_order(removed: On<Remove, SongPlayer>, mut order: ResMut<SongSpawnOrder>) {
+    order.0.retain(|&song| song != removed.entity);
+}
+
 /// A song has played to its end (or could not be played): sent once, as a message and as an
 /// event on the song entity.
 #[derive(Message, EntityEvent, Reflect, Clone, Copy, Debug, PartialEq, Eq)]

@@ -5,7 +5,8 @@ use bevy::prelude::*;
 use super::systems::{advance_silent_output, start_songs, update_clocks};
 use super::{
     AudioOutput, AudioOutputMode, BeatMapLoader, BeatMapOrigin, BeatMapReady, BeatSource, Song, SongClock,
-    SongFinished, SongLoader, SongPlayback, SongPlayer, SongState, finish_beat_map_tasks, start_beat_map_tasks,
+    SongFinished, SongLoader, SongPlayback, SongPlayer, SongSpawnOrder, SongState, add_to_spawn_order,
+    finish_beat_map_tasks, remove_from_spawn_order, start_beat_map_tasks,
 };
 use crate::MusicDanceSystems;
 use crate::analysis::BeatMap;
@@ -22,6 +23,10 @@ pub struct SongPlugin {
 impl Plugin for SongPlugin {
     fn build(&self, app: &mut App) {
         app.insert_resource(AudioOutput::open(self.audio_output))
+            .init_resource::<SongSpawnOrder>()
+            .add_observer(add_to_spawn_order)
+            .add_observer(remove_from_spawn_order)
+            .register_type::<SongSpawnOrder>()
             .init_asset::<Song>()
             .init_asset_loader::<SongLoader>()
             .init_asset::<BeatMap>()

@@ -414,3 +414,59 @@ fn a_dancer_whose_legs_change_gets_a_skeleton_of_the_new_size() {
     }
     assert!(song_clock(&app, song).is_playing());
 }
+
+#[test]
+fn each_dancer_follows_its_own_song_and_the_rest_follow_the_first() {
+    let mut app = app();
+    let server = app.world().resource::<AssetServer>().clone();
+    let tempo = |bpm| BeatSource::Tempo { bpm, first_beat: 0.0, beats_per_bar: 4 };
+    let first = app.world_mut().spawn(SongPlayer::new(server.load("music/reel.wav")).with_beats(tempo(100.0))).id();
+    let second = app.world_mut().spawn(SongPlayer::new(server.load("music/reel.wav")).with_beats(tempo(140.0))).id();
+    // The second song starts a second later, so the two clocks differ.
+    app.world_mut().get_mut::<SongPlayback>(second).unwrap().pause();
+    let troupe: Handle<Troupe> = server.load("troupes/reel.troupe");
+    let own = app.world_mut().spawn(Dancer::character(troupe.clone(), 1).with_song(second)).id();
+    let followers: Vec<Entity> =
+        (0..2).map(|_| app.world_mut().spawn(Dancer::character(troupe.clone(), 1)).id()).collect();
+    wait_until(&mut app, |app| {
+        song_clock(app, first).is_playing() && song_clock(app, second).state() == SongState::Paused
+    });
+    for _ in 0..60 {
+        app.update();
+    }
+    app.world_mut().get_mut::<SongPlayback>(second).unwrap().resume();
+    let dancers: Vec<Entity> = followers.iter().copied().chain([own]).collect();
+    wait_until(&mut app, |app| {
+        dancers.iter().all(|&d| app.world().get::<Choreography>(d).unwrap().timeline().is_some())
+    });
+    for _ in 0..30 {
+        app.update();
+    }
+    let (a, b) = (song_clock(&app, first).seconds(), song_clock(&app, second).seconds());
+    assert!(a - b > 0.5, "the clocks differ: {a} {b}");
+    for (&dancer, song, bpm) in [(followers[0], first, 100.0), (followers[1], first, 100.0), (own, second, 140.0)]
+        .iter()
+        .map(|(d, s, b)| (d, *s, *b))
+    {
+        let choreography = app.world().get::<Choreography>(dancer).unwrap();
+        assert_eq!(choreography.time(), song_clock(&app, song).seconds(), "posed at its song's time");
+        // Compiled on its song's grid: every move starts on a quarter beat of that tempo.
+        let period = 60.0 / bpm;
+        for m in choreography.timeline().unwrap().moves.iter().take(8) {
+            let beats = m.start / period;
+            assert!(
+                (4.0 * beats - (4.0 * beats).round()).abs() < 1e-6,
+                "a move at {} s ({beats} beats) is on the {bpm} BPM grid",
+                m.start
+            );
+        }
+    }
+    let timeline = |d: Entity| app.world().get::<Choreography>(d).unwrap().timeline().unwrap().clone();
+    assert!(std::sync::Arc::ptr_eq(&timeline(followers[0]), &timeline(followers[1])));
+    assert!(!std::sync::Arc::ptr_eq(&timeline(followers[0]), &timeline(own)));
+    // The panel lists each dancer under the song it follows, by the same rule.
+    let first_song = app.world().resource::<bevy_music_dance::song::SongSpawnOrder>().first();
+    assert_eq!(first_song, Some(first));
+    let dancer = app.world().get::<Dancer>(own).unwrap();
+    assert_eq!(dancer.followed_song(first_song), Some(second));
+}
