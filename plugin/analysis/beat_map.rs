@@ -8,6 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::ListedBeat;
+use super::Structure;
 use super::settings::AnalysisSettings;
 
 /// Everything the analysis found in one song. Saved as `.beats.ron`.
@@ -23,6 +24,9 @@ pub struct BeatMap {
     pub dynamics: Dynamics,
     /// The algorithm and parameters that produced this map, so it can be reproduced.
     pub settings: AnalysisSettings,
+    /// Phrases, sections and the energy of every bar (empty for a grid made without audio).
+    #[serde(default)]
+    pub structure: Structure,
 }
 
 /// Tempo estimate with its alternatives.
@@ -146,6 +150,7 @@ impl BeatMap {
             beats,
             dynamics: Dynamics::constant(3, duration),
             settings: AnalysisSettings::Constant { bpm, first_beat, beats_per_bar: per_bar },
+            structure: Structure::default(),
         }
     }
 
@@ -175,6 +180,7 @@ impl BeatMap {
             beats,
             dynamics: Dynamics::constant(3, duration),
             settings: AnalysisSettings::Listed,
+            structure: Structure::default(),
         }
     }
 

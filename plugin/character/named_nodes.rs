@@ -49,6 +49,8 @@ struct ControlNode {
 
 /// What binding reads of a scene's nodes.
 type SceneNode = (Option<&'static Name>, &'static Transform, Option<&'static ChildOf>);
+/// Nodes that were just named or moved under another parent.
+type NewNodes = Or<(Added<Name>, Changed<ChildOf>)>;
 /// Named characters that are new, or whose size changed.
 type ChangedNamedCharacters = (With<NamedCharacter>, Or<(Added<NamedCharacter>, Changed<Dancer>)>);
 
@@ -65,7 +67,7 @@ pub(crate) fn bind_named_characters(
     mut warned: Local<EntityHashSet>,
     named_dancers: Query<(Entity, &Dancer), With<NamedCharacter>>,
     changed_dancers: Query<Entity, ChangedNamedCharacters>,
-    new_names: Query<Entity, Or<(Added<Name>, Changed<ChildOf>)>>,
+    new_names: Query<Entity, NewNodes>,
     parents: Query<&ChildOf>,
     children: Query<&Children>,
     nodes: Query<SceneNode>,

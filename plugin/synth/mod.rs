@@ -10,5 +10,5 @@ mod voices;
 pub use beeps::{BEEP_AMPLITUDE, BeepSignal, THESIS_NOISE_DIVISORS};
 pub use medley::render_medley;
 pub use noise::Noise;
-pub use reel::{Composition, reel_beats, render_reel};
+pub use reel::{Composition, KnownSection, reel_beats, render_reel};
 pub use voices::Mix;

@@ -60,6 +60,17 @@ pub struct Composition {
     pub audio: Audio,
     /// Every beat as [`reel_beats`] lists it: time in seconds and number in its bar.
     pub beats: Vec<ListedBeat>,
+    /// The sections of its form, in order.
+    pub sections: Vec<KnownSection>,
+}
+
+/// A section of a composed song's form.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KnownSection {
+    /// Its first downbeat, seconds.
+    pub start: f64,
+    /// Sections with the same label play the same material (`A`, `B`, …; the reel's count-in is `I`).
+    pub label: char,
 }
 
 /// Every beat of the reel: time in seconds and number in its bar, ending with the final downbeat.
@@ -100,7 +111,17 @@ pub fn render_reel(sample_rate: u32) -> Composition {
     mix.pad(last, TAIL, &chord(0), 0.5);
     mix.lead(last, TAIL * 0.8, note_freq(TONIC + 12), 0.6);
     normalise(&mut mix.samples, 0.89);
-    Composition { audio: Audio::new(mix.samples, sample_rate), beats }
+    let mut bar = 0;
+    let sections = FORM
+        .iter()
+        .zip(['I', 'A', 'B', 'A', 'A'])
+        .map(|(section, label)| {
+            let start = beats[bar * BEATS_PER_BAR as usize].time;
+            bar += section.bars as usize;
+            KnownSection { start, label }
+        })
+        .collect();
+    Composition { audio: Audio::new(mix.samples, sample_rate), beats, sections }
 }
 
 /// One bar of the given texture starting at `start`.

@@ -347,13 +347,16 @@ fn a_slow_frame_announces_what_it_played_and_a_seek_does_not() {
     assert_eq!(announced(&app), (Vec::new(), Vec::new()));
 }
 
+/// What the observers saw: beat indices, and (dancer, move index) of moves started and ended.
+type Observed = (Vec<usize>, Vec<(Entity, usize)>, Vec<(Entity, usize)>);
+
 #[test]
 fn every_moment_is_a_message_and_an_event_on_its_entity() {
     use std::sync::{Arc, Mutex};
 
     let mut app = app();
     let (song, dancers, _) = troupe_scene(&mut app);
-    let observed: Arc<Mutex<(Vec<usize>, Vec<(Entity, usize)>, Vec<(Entity, usize)>)>> = Arc::default();
+    let observed: Arc<Mutex<Observed>> = Arc::default();
     let seen = observed.clone();
     app.world_mut().entity_mut(song).observe(move |beat: On<SongBeat>| seen.lock().unwrap().0.push(beat.index));
     for &dancer in &dancers {

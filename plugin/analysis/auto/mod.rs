@@ -221,6 +221,7 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
         beats,
         dynamics,
         settings: AnalysisSettings::Auto(params.clone()),
+        structure: super::Structure::default(),
     })
 }
 

@@ -139,6 +139,7 @@ pub fn analyze_with_progress(
         beats,
         dynamics,
         settings: AnalysisSettings::Thesis(params.clone()),
+        structure: super::Structure::default(),
     })
 }
 
