@@ -1,7 +1,7 @@
 #![allow(dead_code)] // Each example uses a part of it.
 //! A master script compiled on a song: what `bake` and `dance_report` share. The beats come
 //! from `song.beats.ron` beside the song when there is one; else from `song.beats` (a beat
-//! list, with the song's loudness analysed for `DYNAMICS: on`); else the song is analysed.
+//! list, with the song's loudness and structure analysed); else the song is analysed.
 //!
 //! An example includes it with `#[path = "support/show.rs"] mod show;`.
 
@@ -52,9 +52,9 @@ pub fn load(troupe: &Path, song: &Path) -> Result<Show, String> {
     Ok(Show { duration: audio.duration(), beats, characters })
 }
 
-/// The song's beats: its `.beats.ron`, else its `.beats` list with analysed loudness, else
-/// the analysis.
-fn beat_map(song: &Path, audio: &Audio) -> Result<BeatMap, String> {
+/// The song's beats: its `.beats.ron`, else its `.beats` list with analysed loudness and
+/// structure, else the analysis.
+pub fn beat_map(song: &Path, audio: &Audio) -> Result<BeatMap, String> {
     let analyse = || analysis::analyze(audio, &AnalysisSettings::default()).map_err(|e| format!("analysis: {e}"));
     let ron_path = song.with_extension("beats.ron");
     if let Ok(text) = std::fs::read_to_string(&ron_path) {
@@ -66,7 +66,8 @@ fn beat_map(song: &Path, audio: &Audio) -> Result<BeatMap, String> {
         let listed = parse_beat_list(&text).map_err(|e| format!("{}: {e}", list_path.display()))?;
         let mut map = BeatMap::from_listed_beats(&listed, audio.duration());
         map.dynamics = analyse()?.dynamics;
-        println!("beats from {}, loudness analysed", list_path.display());
+        map.structure = analysis::analyze_structure(audio, &map);
+        println!("beats from {}, loudness and structure analysed", list_path.display());
         return Ok(map);
     }
     println!("no {} or {}: analysing the song", ron_path.display(), list_path.display());

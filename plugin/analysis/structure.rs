@@ -14,6 +14,7 @@ use rustfft::num_complex::Complex;
 use serde::{Deserialize, Serialize};
 
 use super::BeatMap;
+use super::eval::ranks;
 use crate::audio::Audio;
 
 /// Bars to a phrase: the unit a figure of the dance fills.
@@ -212,30 +213,6 @@ fn bar_energy(features: &[BarFeatures]) -> Vec<f32> {
     let loudness = ranks(&features.iter().map(|f| f.loudness_db).collect::<Vec<_>>());
     let onsets = ranks(&features.iter().map(|f| f.onsets).collect::<Vec<_>>());
     loudness.iter().zip(&onsets).map(|(l, o)| 0.6 * l + 0.4 * o).collect()
-}
-
-/// Each value's rank among `values`, scaled to 0..=1 (ties share their mean rank).
-pub(crate) fn ranks(values: &[f32]) -> Vec<f32> {
-    let n = values.len();
-    if n < 2 {
-        return vec![0.5; n];
-    }
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|&a, &b| values[a].total_cmp(&values[b]));
-    let mut rank = vec![0f32; n];
-    let mut i = 0;
-    while i < n {
-        let mut j = i;
-        while j + 1 < n && values[order[j + 1]] == values[order[i]] {
-            j += 1;
-        }
-        let mean = (i + j) as f32 / 2.0;
-        for &k in &order[i..=j] {
-            rank[k] = mean / (n - 1) as f32;
-        }
-        i = j + 1;
-    }
-    rank
 }
 
 /// The features of each bar as one vector, every dimension z-scored over the song so harmony,

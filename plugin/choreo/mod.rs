@@ -3,6 +3,7 @@
 
 mod compile;
 mod foot_state;
+pub mod generate;
 pub mod groove;
 pub mod primitives;
 pub mod style;

@@ -61,6 +61,10 @@ pub struct DanceMeasures {
     pub end_travel: f32,
     /// Spans longer than a bar where the song has beats and the dancer no move.
     pub idle: Vec<IdleSpan>,
+    /// The mean speed of the joints over each bar of the song, metres per second (how much the
+    /// dancer moves there: set against the bars' loudness, it shows whether the dance grows
+    /// with the music).
+    pub bar_speed: Vec<f32>,
 }
 
 impl DanceMeasures {
@@ -105,7 +109,8 @@ pub fn measure(
         })
         .count();
 
-    let kinematic = kinematic_beats(&world, n, frames, clip.fps);
+    let speed = joint_speeds(&world, n, frames, clip.fps);
+    let kinematic = kinematic_beats(&speed, clip.fps);
     let beat_align_score = if times.is_empty() {
         0.0
     } else {
@@ -180,6 +185,7 @@ pub fn measure(
         farthest_travel,
         end_travel: away(frames - 1),
         idle: idle_spans(busy, beats),
+        bar_speed: bar_speeds(&speed, beats, clip.fps),
     }
 }
 
@@ -195,17 +201,10 @@ fn world_positions(clip: &BakedClip) -> Vec<JointTransform> {
 
 /// Times (seconds) of the local minima of the mean joint speed, smoothed with a Gaussian of
 /// [`SPEED_SMOOTHING`]: where the body comes to rest between moves, its kinematic beats.
-fn kinematic_beats(world: &[JointTransform], n: usize, frames: usize, fps: f64) -> Vec<f64> {
-    if frames < 3 {
+fn kinematic_beats(speed: &[f64], fps: f64) -> Vec<f64> {
+    if speed.len() < 2 {
         return Vec::new();
     }
-    let speed: Vec<f64> = (0..frames - 1)
-        .map(|f| {
-            let moved: f32 =
-                (0..n).map(|j| world[(f + 1) * n + j].translation.distance(world[f * n + j].translation)).sum();
-            f64::from(moved) / n as f64 * fps
-        })
-        .collect();
     let sigma = SPEED_SMOOTHING * fps;
     let radius = (4.0 * sigma).ceil() as isize;
     let kernel: Vec<f64> = (-radius..=radius).map(|k| (-(k * k) as f64 / (2.0 * sigma * sigma)).exp()).collect();
@@ -232,6 +231,29 @@ fn kinematic_beats(world: &[JointTransform], n: usize, frames: usize, fps: f64) 
     (1..smooth.len() - 1)
         .filter(|&i| smooth[i] < smooth[i - 1] && smooth[i] < smooth[i + 1])
         .map(|i| (i as f64 + 0.5) / fps)
+        .collect()
+}
+
+/// The mean speed of the joints from each frame to the next, metres per second.
+fn joint_speeds(world: &[JointTransform], n: usize, frames: usize, fps: f64) -> Vec<f64> {
+    (0..frames.saturating_sub(1))
+        .map(|f| {
+            let moved: f32 =
+                (0..n).map(|j| world[(f + 1) * n + j].translation.distance(world[f * n + j].translation)).sum();
+            f64::from(moved) / n as f64 * fps
+        })
+        .collect()
+}
+
+/// The mean joint speed over each bar of `beats`, metres per second (0 for bars past the clip).
+fn bar_speeds(speed: &[f64], beats: &BeatMap, fps: f64) -> Vec<f32> {
+    (0..beats.bar_count())
+        .map(|bar| {
+            let frame =
+                |b: u32| ((beats.seconds_at(beats.bar_start(b)) * fps).round().max(0.0) as usize).min(speed.len());
+            let inside = &speed[frame(bar)..frame(bar + 1).max(frame(bar))];
+            if inside.is_empty() { 0.0 } else { (inside.iter().sum::<f64>() / inside.len() as f64) as f32 }
+        })
         .collect()
 }
 

@@ -7,12 +7,14 @@ mod bar_phase;
 mod continuity;
 mod f_measure;
 mod matching;
+mod rank;
 mod tempo;
 
 pub use bar_phase::{BarAgreement, bar_agreement};
 pub use continuity::{Continuity, continuity};
 pub use f_measure::f_measure;
 pub use matching::count_matches;
+pub use rank::{ranks, spearman};
 pub use tempo::{TempoAccuracy, reference_tempo, tempo_accuracy};
 
 /// Beats before this time are ignored, as `mir_eval.beat.trim_beats` does by default.

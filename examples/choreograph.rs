@@ -1,0 +1,129 @@
+//! Writes a dance for a song nobody scripted: analyses the song (beats, loudness, structure),
+//! generates a troupe (`choreo::generate`) and writes `OUT/<song stem>.troupe` with the
+//! `.dance` files it maps, then prints the structure it used and the moves it chose.
+//!
+//! ```text
+//! cargo run --release --example choreograph -- song.wav [--dancers N] [--seed S]
+//!     [--relation unison|canon|call|variation] [--formation line|two-lines|circle|grid] [--out DIR]
+//! cargo run --release --example bake -- DIR/song.troupe song.wav        # bake it
+//! cargo run --release --example dance_report -- DIR/song.troupe song.wav  # judge it
+//! ```
+//!
+//! The beats come from where `bake` takes them (`song.beats.ron`, `song.beats`, or analysis),
+//! so the three agree. The scripts are ordinary scripts: edit them and `check` them.
+
+#[path = "support/show.rs"]
+mod show;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use bevy_music_dance::audio::decode_song;
+use bevy_music_dance::choreo::generate::{Formation, GenerateOptions, Relation, generate};
+
+const USAGE: &str = "usage: choreograph SONG [--dancers N] [--seed S] [--relation unison|canon|call|variation] \
+                     [--formation line|two-lines|circle|grid] [--out DIR]";
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("{message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<(), String> {
+    let mut args = std::env::args().skip(1);
+    let mut song: Option<PathBuf> = None;
+    let mut options = GenerateOptions::default();
+    let mut out = PathBuf::from("out/choreograph");
+    while let Some(arg) = args.next() {
+        let mut value = || args.next().ok_or_else(|| format!("{arg} needs a value\n{USAGE}"));
+        match arg.as_str() {
+            "--dancers" => options.dancers = value()?.parse().map_err(|e| format!("--dancers: {e}"))?,
+            "--seed" => options.seed = value()?.parse().map_err(|e| format!("--seed: {e}"))?,
+            "--relation" => {
+                options.relation = match value()?.as_str() {
+                    "unison" => Relation::Unison,
+                    "canon" => Relation::Canon { beats: 2 },
+                    "call" => Relation::CallAndResponse,
+                    "variation" => Relation::Variation,
+                    other => return Err(format!("unknown relation {other}\n{USAGE}")),
+                }
+            }
+            "--formation" => {
+                options.formation = match value()?.as_str() {
+                    "line" => Formation::Line,
+                    "two-lines" => Formation::TwoLines,
+                    "circle" => Formation::Circle,
+                    "grid" => Formation::Grid,
+                    other => return Err(format!("unknown formation {other}\n{USAGE}")),
+                }
+            }
+            "--out" => out = PathBuf::from(value()?),
+            "--style" => {
+                let style = value()?;
+                if style != "celtic" {
+                    return Err(format!("the generator writes the celtic style (not {style}) so far"));
+                }
+            }
+            _ if song.is_none() && !arg.starts_with("--") => song = Some(PathBuf::from(arg)),
+            _ => return Err(USAGE.into()),
+        }
+    }
+    let song = song.ok_or(USAGE)?;
+    let name = song.display().to_string();
+    let bytes = std::fs::read(&song).map_err(|e| format!("cannot read {name}: {e}"))?;
+    let audio = decode_song(&bytes, &name).map_err(|e| e.to_string())?.audio;
+    let map = show::beat_map(&song, &audio)?;
+    let stem = song.file_stem().and_then(|s| s.to_str()).unwrap_or("song").to_string();
+    let started = std::time::Instant::now();
+    let troupe = generate(&map, &stem, &options);
+    let took = started.elapsed();
+
+    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let write = |path: &Path, text: &str| std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()));
+    let troupe_path = out.join(format!("{stem}.troupe"));
+    write(&troupe_path, &troupe.troupe)?;
+    for (file, text) in &troupe.dances {
+        write(&out.join(format!("{file}.dance")), text)?;
+    }
+
+    let structure = &map.structure;
+    println!(
+        "{name}: {:.1} s, {} beats, {:.1} BPM, {} bars in {} phrases and {} sections",
+        audio.duration(),
+        map.beats.len(),
+        map.tempo.bpm,
+        structure.bars.len(),
+        structure.phrases.len(),
+        structure.sections.len()
+    );
+    for choice in &troupe.sections {
+        let section = &choice.section;
+        let bars = &structure.bars[section.first_bar as usize..(section.first_bar + section.bars) as usize];
+        let energy = bars.iter().map(|b| b.energy).sum::<f32>() / bars.len().max(1) as f32;
+        let tiers: Vec<String> = choice.tiers.iter().map(|t| format!("{t:?}")).collect();
+        println!(
+            "  section {} at {:7.2} s, bars {:3}-{:3}, energy {energy:.2}{}: {}",
+            section.label,
+            choice.start,
+            section.first_bar + 1,
+            section.first_bar + section.bars,
+            if choice.repeat { " (repeats its figures)" } else { "" },
+            tiers.join(" ")
+        );
+    }
+    println!(
+        "wrote {} and {} dance file(s) for {} dancers ({:?}, {:?}) in {:.2} ms",
+        troupe_path.display(),
+        troupe.dances.len(),
+        options.dancers,
+        options.relation,
+        options.formation,
+        took.as_secs_f64() * 1000.0
+    );
+    Ok(())
+}

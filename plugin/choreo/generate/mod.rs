@@ -1,0 +1,477 @@
+//! Writing a dance for a song nobody scripted: from a beat map and its structure to a `.troupe`
+//! master script and the `.dance` files it maps, in the notation a person writes, so the result
+//! can be read, edited and checked like any other script. Pure: no bevy types.
+//!
+//! Rules it follows: every phrase of the song gets a figure pinned to its first bar
+//! (`START BAR n`), so the dance covers the song from its first beat to its last and stays on
+//! the grid through tempo changes; a section that repeats an earlier one (the same label)
+//! repeats its figures; each phrase's energy picks the tier of its moves (heel work when soft,
+//! travelling steps when steady, jumps and turns when loud); the moves are [`cells`] that each
+//! leave the dancer on its spot with the same foot in front, so the foot rules hold and the
+//! dancers stay in formation; no cell follows itself. The same seed gives the same bytes.
+
+pub mod cells;
+
+use std::fmt::Write as _;
+
+use cells::{CELTIC, Cell, Tier};
+
+use crate::analysis::BeatMap;
+use crate::analysis::structure::{PHRASE_BARS, Phrase, Section};
+use crate::choreo::style::StyleRegistry;
+use crate::script::{MemorySource, ResolveOptions, Resolved, TroupePlan, resolve_troupe};
+use crate::synth::Noise;
+
+/// Every cell's share of the choice on top of its Beat Align Score.
+const BASE_WEIGHT: f32 = 0.05;
+/// The joint speeds (m/s) the calmest and the liveliest bars call for.
+const SPEED_RANGE: (f32, f32) = (0.15, 1.5);
+/// How far (in natural log units) a cell's speed may be from the bar's before it is rarely chosen.
+const SPEED_TOLERANCE: f32 = 0.5;
+/// How often a bar takes a cell of a neighbouring tier, for variety.
+const NEIGHBOUR_TIER: f32 = 0.1;
+
+/// How the dancers of a troupe relate to each other.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Relation {
+    /// Everyone dances the same dance at the same time.
+    Unison,
+    /// The same dance, each dancer this many beats after the one before.
+    Canon {
+        /// Beats between one dancer and the next.
+        beats: u32,
+    },
+    /// Dancer 1 leads: it dances each figure a phrase ahead, and the others answer with it in
+    /// the next phrase; whoever is not dancing the figure marks time with small steps.
+    CallAndResponse,
+    /// The same structure and energy, but each dancer's own figures.
+    Variation,
+}
+
+/// Where the dancers stand.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Formation {
+    /// One line across the stage.
+    Line,
+    /// Two lines, the second behind the first and offset by half a place.
+    TwoLines,
+    /// A circle, everyone facing the audience.
+    Circle,
+    /// Rows of up to four.
+    Grid,
+}
+
+/// What to generate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GenerateOptions {
+    /// How many dancers (characters of the troupe).
+    pub dancers: u32,
+    /// The same seed gives the same scripts, byte for byte.
+    pub seed: u64,
+    /// How the dancers relate.
+    pub relation: Relation,
+    /// Where they stand.
+    pub formation: Formation,
+    /// Metres between neighbouring places.
+    pub spacing: f32,
+}
+
+impl Default for GenerateOptions {
+    fn default() -> Self {
+        Self { dancers: 4, seed: 1, relation: Relation::Unison, formation: Formation::Line, spacing: 1.5 }
+    }
+}
+
+/// A generated troupe: the scripts, where the dancers stand, and what was chosen.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GeneratedTroupe {
+    /// The name its files are named after (`<name>.troupe`).
+    pub name: String,
+    /// The `.troupe` master script, mapping each character to its `.dance` file.
+    pub troupe: String,
+    /// Each `.dance` file: its name (without extension, as the troupe maps it) and its text.
+    pub dances: Vec<(String, String)>,
+    /// Each dancer's place on the stage, metres (x across, z towards the audience).
+    pub places: Vec<[f32; 2]>,
+    /// What each section got.
+    pub sections: Vec<SectionChoice>,
+}
+
+/// The moves a section of the song got.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SectionChoice {
+    /// The section as the structure found it.
+    pub section: Section,
+    /// Its first bar's start, seconds.
+    pub start: f64,
+    /// The tier of each of its phrases.
+    pub tiers: Vec<Tier>,
+    /// Whether it repeats the figures of an earlier section with its label.
+    pub repeat: bool,
+    /// Each phrase's figure (the first dance's): its cells in order.
+    pub figures: Vec<Vec<Cell>>,
+}
+
+impl GeneratedTroupe {
+    /// The troupe resolved as the plugin resolves a `.troupe` file with its `.dance` files beside
+    /// it: the plan to compile, with every diagnostic (there should be none).
+    pub fn resolve(&self, styles: &StyleRegistry) -> Resolved<TroupePlan> {
+        let troupe_file = format!("{}.troupe", self.name);
+        let source = self
+            .dances
+            .iter()
+            .fold(MemorySource::new(), |source, (file, text)| source.with(format!("{file}.dance"), text.clone()));
+        resolve_troupe(&troupe_file, &self.troupe, &source, styles, ResolveOptions::default())
+    }
+}
+
+/// One phrase's figure: the cells that fill it.
+type Figure = Vec<&'static Cell>;
+
+/// Writes a troupe for `map` (analysed with its structure). `name` names the files.
+pub fn generate(map: &BeatMap, name: &str, options: &GenerateOptions) -> GeneratedTroupe {
+    let dancers = options.dancers.max(1);
+    let layout = Layout::of(map);
+    let parts: Vec<(String, Vec<Figure>)> = match options.relation {
+        Relation::Unison | Relation::Canon { .. } => vec![(format!("{name}_dance"), figures(&layout, options.seed))],
+        Relation::Variation => (1..=dancers)
+            .map(|d| (format!("{name}_dancer{d}"), figures(&layout, options.seed.wrapping_add(u64::from(d) * 7919))))
+            .collect(),
+        Relation::CallAndResponse => {
+            let lead = figures(&layout, options.seed);
+            let (call, response) = call_and_response(&lead, &layout);
+            vec![(format!("{name}_lead"), call), (format!("{name}_group"), response)]
+        }
+    };
+    let dances = parts.iter().map(|(file, figures)| (file.clone(), dance_text(&layout, figures, map))).collect();
+    let file_of = |dancer: u32| -> String {
+        match options.relation {
+            Relation::Variation => parts[(dancer - 1) as usize].0.clone(),
+            Relation::CallAndResponse if dancer > 1 => parts[1].0.clone(),
+            _ => parts[0].0.clone(),
+        }
+    };
+    let offset = |dancer: u32| match options.relation {
+        Relation::Canon { beats } => (dancer - 1) * beats,
+        _ => 0,
+    };
+    let troupe = troupe_text(name, dancers, file_of, offset);
+    let first_figures = &parts[0].1;
+    let sections = layout
+        .sections
+        .iter()
+        .map(|s| SectionChoice {
+            section: s.section.clone(),
+            start: map.seconds_at(map.bar_start(s.section.first_bar)),
+            tiers: s.phrases.iter().map(|&p| tier_of(&first_figures[p])).collect(),
+            repeat: s.repeats.is_some(),
+            figures: s.phrases.iter().map(|&p| first_figures[p].iter().map(|&&c| c).collect()).collect(),
+        })
+        .collect();
+    let places = places(dancers, options.formation, options.spacing);
+    GeneratedTroupe { name: name.to_string(), troupe, dances, places, sections }
+}
+
+/// The song's phrases and sections as the generator walks them.
+struct Layout {
+    phrases: Vec<PhraseSlot>,
+    sections: Vec<SectionSlot>,
+}
+
+/// One phrase: where it starts, and its bars.
+struct PhraseSlot {
+    first_bar: u32,
+    bars: Vec<BarSlot>,
+}
+
+/// One bar: how many beats it has, how much is going on in the music there (0..=1).
+#[derive(Clone, Copy)]
+struct BarSlot {
+    beats: u32,
+    energy: f32,
+}
+
+impl PhraseSlot {
+    fn beats(&self) -> u32 {
+        self.bars.iter().map(|b| b.beats).sum()
+    }
+}
+
+/// One section: its phrases (indices into [`Layout::phrases`]) and the earlier section of the
+/// same label it repeats.
+struct SectionSlot {
+    section: Section,
+    phrases: Vec<usize>,
+    repeats: Option<usize>,
+}
+
+impl Layout {
+    fn of(map: &BeatMap) -> Self {
+        let structure = &map.structure;
+        let bar_count = map.bar_count();
+        // A map without a structure (a known tempo, no audio): phrases of four bars, one section.
+        let phrases: Vec<Phrase> = if structure.phrases.is_empty() {
+            (0..bar_count)
+                .step_by(PHRASE_BARS as usize)
+                .map(|first_bar| Phrase { first_bar, bars: PHRASE_BARS.min(bar_count - first_bar) })
+                .collect()
+        } else {
+            structure.phrases.clone()
+        };
+        let sections: Vec<Section> = if structure.sections.is_empty() {
+            vec![Section { first_bar: 0, bars: bar_count, label: "A".into() }]
+        } else {
+            structure.sections.clone()
+        };
+        // The last bar ends with the song's last beat.
+        let end = map.beats.len() as f64;
+        let bar = |b: u32| BarSlot {
+            beats: (map.bar_start(b + 1).min(end) - map.bar_start(b)).round().max(1.0) as u32,
+            energy: structure.bars.get(b as usize).map_or(0.5, |info| info.energy),
+        };
+        let slots: Vec<PhraseSlot> = phrases
+            .iter()
+            .map(|p| PhraseSlot {
+                first_bar: p.first_bar,
+                bars: (p.first_bar..p.first_bar + p.bars).map(bar).collect(),
+            })
+            .collect();
+        let mut section_slots: Vec<SectionSlot> = Vec::new();
+        for section in sections {
+            let end = section.first_bar + section.bars;
+            let phrases: Vec<usize> =
+                (0..slots.len()).filter(|&p| (section.first_bar..end).contains(&slots[p].first_bar)).collect();
+            let repeats = section_slots.iter().position(|s| s.section.label == section.label);
+            section_slots.push(SectionSlot { section, phrases, repeats });
+        }
+        Layout { phrases: slots, sections: section_slots }
+    }
+}
+
+/// A figure for every phrase: new material for a new label, the earlier section's figures for
+/// a repeated one (phrase by phrase, cycling if it is longer, [`refit`] where a phrase's length
+/// differs).
+fn figures(layout: &Layout, seed: u64) -> Vec<Figure> {
+    let mut dice = Noise::new(seed);
+    let mut out: Vec<Figure> = vec![Vec::new(); layout.phrases.len()];
+    for section in &layout.sections {
+        for (k, &p) in section.phrases.iter().enumerate() {
+            let phrase = &layout.phrases[p];
+            let earlier = section.repeats.map(|s| &layout.sections[s].phrases).filter(|e| !e.is_empty());
+            out[p] = match earlier {
+                Some(earlier) => refit(&out[earlier[k % earlier.len()]], phrase, &mut dice),
+                None => new_figure(&phrase.bars, false, &mut dice),
+            };
+        }
+    }
+    out
+}
+
+/// An earlier phrase's figure for `phrase`: all of it when the lengths agree; else as much of it
+/// as fits, and new cells for the beats left.
+fn refit(earlier: &Figure, phrase: &PhraseSlot, dice: &mut Noise) -> Figure {
+    let beats = phrase.beats();
+    let mut figure: Figure = Vec::new();
+    for &cell in earlier {
+        if figure_beats(&figure) + cell.beats > beats {
+            break;
+        }
+        figure.push(cell);
+    }
+    let left = beats - figure_beats(&figure);
+    if left > 0 {
+        let energy = phrase.bars.last().map_or(0.5, |b| b.energy);
+        fill_bar(&mut figure, left, energy, dice);
+    }
+    figure
+}
+
+/// The tier a phrase's energy calls for.
+fn tier_for(energy: f32) -> Tier {
+    if energy < 0.35 {
+        Tier::Soft
+    } else if energy < 0.7 {
+        Tier::Steady
+    } else {
+        Tier::Loud
+    }
+}
+
+/// The tier most of a figure's beats are in.
+fn tier_of(figure: &Figure) -> Tier {
+    let beats = |t: Tier| figure.iter().filter(|c| c.tier() == t).map(|c| c.beats).sum::<u32>();
+    [Tier::Soft, Tier::Steady, Tier::Loud].into_iter().max_by_key(|&t| (beats(t), t)).unwrap_or(Tier::Steady)
+}
+
+fn figure_beats(figure: &Figure) -> u32 {
+    figure.iter().map(|c| c.beats).sum()
+}
+
+/// Fills a phrase bar by bar with cells of the tier each bar's energy calls for (`calm`: soft
+/// cells throughout) — a cell of a neighbouring tier now and then, and any tier where the bar's
+/// own has no cell short enough — never a cell twice in a row.
+fn new_figure(bars: &[BarSlot], calm: bool, dice: &mut Noise) -> Figure {
+    let mut figure: Figure = Vec::new();
+    for bar in bars {
+        let energy = if calm { 0.0 } else { bar.energy };
+        fill_bar(&mut figure, bar.beats, energy, dice);
+    }
+    figure
+}
+
+/// Appends cells for a bar of `beats` beats and `energy` to `figure`.
+fn fill_bar(figure: &mut Figure, beats: u32, energy: f32, dice: &mut Noise) {
+    let tier = tier_for(energy);
+    let mut left = beats;
+    while left > 0 {
+        let previous = figure.last().copied();
+        let fits = |c: &&Cell| c.beats <= left && Some(*c) != previous;
+        let wanted = if unit(dice) < NEIGHBOUR_TIER { neighbour(tier, dice) } else { tier };
+        let mut choices: Vec<&'static Cell> = CELTIC.iter().filter(|c| c.tier() == wanted).filter(fits).collect();
+        if choices.is_empty() {
+            choices = CELTIC.iter().filter(fits).collect();
+        }
+        let cell = weighted_pick(&choices, target_speed(energy), dice);
+        figure.push(cell);
+        left -= cell.beats;
+    }
+}
+
+/// The joint speed (m/s) a bar of `energy` calls for: from the calmest cells' to the liveliest
+/// ones', on a log scale.
+fn target_speed(energy: f32) -> f32 {
+    (SPEED_RANGE.0.ln() + energy.clamp(0.0, 1.0) * (SPEED_RANGE.1.ln() - SPEED_RANGE.0.ln())).exp()
+}
+
+/// One of `choices`: the more likely the closer its speed is to `speed` and the better its
+/// accents fall on the beats ([`Cell::beat_align`]; every cell keeps a chance, for variety).
+fn weighted_pick(choices: &[&'static Cell], speed: f32, dice: &mut Noise) -> &'static Cell {
+    let weight = |c: &Cell| {
+        let off = (c.speed.ln() - speed.ln()) / SPEED_TOLERANCE;
+        (c.beat_align + BASE_WEIGHT) * (-off * off).exp()
+    };
+    let total: f32 = choices.iter().map(|c| weight(c)).sum();
+    let mut at = unit(dice) * total;
+    for &c in choices {
+        at -= weight(c);
+        if at <= 0.0 {
+            return c;
+        }
+    }
+    choices[choices.len() - 1]
+}
+
+/// A tier next to `tier`.
+fn neighbour(tier: Tier, dice: &mut Noise) -> Tier {
+    match tier {
+        Tier::Soft => Tier::Steady,
+        Tier::Loud => Tier::Steady,
+        Tier::Steady if unit(dice) < 0.5 => Tier::Soft,
+        Tier::Steady => Tier::Loud,
+    }
+}
+
+/// Uniform in 0..1.
+fn unit(dice: &mut Noise) -> f32 {
+    0.5 * (dice.next_f32() + 1.0)
+}
+
+/// The lead's and the group's dances for call and response: the lead dances phrase `k`'s figure
+/// in phrase `k`; the group dances it in phrase `k + 1`; each marks time (soft cells) while the
+/// other dances, and both dance together in the last phrase of each section.
+fn call_and_response(lead: &[Figure], layout: &Layout) -> (Vec<Figure>, Vec<Figure>) {
+    let mut dice = Noise::new(0xCA11);
+    let marking = |phrase: &PhraseSlot, dice: &mut Noise| new_figure(&phrase.bars, true, dice);
+    let mut call = lead.to_vec();
+    let mut response = lead.to_vec();
+    for section in &layout.sections {
+        for pair in section.phrases.chunks(2) {
+            if let [first, second] = *pair {
+                let (a, b) = (&layout.phrases[first], &layout.phrases[second]);
+                if a.beats() == b.beats() {
+                    response[first] = marking(a, &mut dice);
+                    response[second] = lead[first].clone();
+                    call[second] = marking(b, &mut dice);
+                }
+            }
+        }
+    }
+    (call, response)
+}
+
+/// A `.dance` file: one `START BAR` line and figure per phrase, sections marked by comments.
+fn dance_text(layout: &Layout, figures: &[Figure], map: &BeatMap) -> String {
+    let mut text = String::from("# Generated by bevy_music_dance (choreo::generate): edit it like any other script.\n");
+    for section in &layout.sections {
+        let start = map.seconds_at(map.bar_start(section.section.first_bar));
+        let repeat = if section.repeats.is_some() { ", its figures again" } else { "" };
+        let _ = writeln!(
+            text,
+            "\n# Section {} at {start:.2} s, {} bars{repeat}",
+            section.section.label, section.section.bars
+        );
+        for &p in &section.phrases {
+            let phrase = &layout.phrases[p];
+            let _ = writeln!(text, "START BAR {}\n{}", phrase.first_bar + 1, figure_text(&figures[p]));
+        }
+    }
+    text
+}
+
+/// A figure in the `.dance` notation, its cells one after another.
+fn figure_text(figure: &Figure) -> String {
+    figure.iter().map(|c| c.text).collect::<Vec<_>>().join(" ")
+}
+
+/// The `.troupe` master script: a character per dancer with the thesis rig's controls, each
+/// mapped to its dance file (beside the troupe), with its canon offset.
+fn troupe_text(title: &str, dancers: u32, file_of: impl Fn(u32) -> String, offset: impl Fn(u32) -> u32) -> String {
+    let mut text = format!("# {title}: generated by bevy_music_dance (choreo::generate).\n");
+    for d in 1..=dancers {
+        let offset = match offset(d) {
+            0 => String::new(),
+            beats => format!(", OFFSET: {beats}"),
+        };
+        let _ = writeln!(
+            text,
+            "CHARACTER {d} LEFTLEG: LeftLegCtrl, RIGHTLEG: RightLegCtrl, UPPERBODY: upperBodyGroup,\n            \
+             LOCATOR: Locator, DYNAMICS: on{offset};"
+        );
+    }
+    let mapping: Vec<String> = (1..=dancers).map(|d| format!("CHARACTER {d}: {}", file_of(d))).collect();
+    let _ = writeln!(text, "MAPPING {};", mapping.join(",\n        "));
+    text
+}
+
+/// Each dancer's place: `dancers` places of `formation`, `spacing` metres apart, centred on 0.
+fn places(dancers: u32, formation: Formation, spacing: f32) -> Vec<[f32; 2]> {
+    let n = dancers as usize;
+    let row = |count: usize, z: f32, shift: f32| -> Vec<[f32; 2]> {
+        (0..count).map(|k| [(k as f32 - (count as f32 - 1.0) / 2.0) * spacing + shift, z]).collect()
+    };
+    match formation {
+        Formation::Line => row(n, 0.0, 0.0),
+        Formation::TwoLines => {
+            let front = n.div_ceil(2);
+            let mut places = row(front, 0.0, 0.0);
+            places.extend(row(n - front, -spacing, spacing / 2.0));
+            places
+        }
+        Formation::Circle => {
+            let radius = if n > 1 { spacing / (2.0 * (std::f32::consts::PI / n as f32).sin()) } else { 0.0 };
+            (0..n)
+                .map(|k| {
+                    let angle = std::f32::consts::TAU * k as f32 / n as f32;
+                    [radius * angle.sin(), radius * angle.cos() - radius]
+                })
+                .collect()
+        }
+        Formation::Grid => (0..n)
+            .map(|k| {
+                let (r, c) = (k / 4, k % 4);
+                let in_row = (n - r * 4).min(4);
+                [(c as f32 - (in_row as f32 - 1.0) / 2.0) * spacing, -(r as f32) * spacing]
+            })
+            .collect(),
+    }
+}
