@@ -315,18 +315,18 @@ fn a_slow_frame_announces_what_it_played_and_a_seek_does_not() {
     for _ in 0..60 {
         app.update();
     }
-    // A one-second hitch (a level load, a breakpoint): the song played on meanwhile.
+    // A two-second hitch (a level load, a breakpoint): the song played on meanwhile.
     let before = song_clock(&app, song).seconds();
-    app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs(1)));
+    app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs(2)));
     app.update();
     app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(crate::support::FRAME)));
     let after = song_clock(&app, song).seconds();
-    assert!(after - before > 0.9, "the hitch played {before} -> {after}");
+    assert!(after - before > 1.9, "the hitch played {before} -> {after}");
     assert!(!song_clock(&app, song).jumped());
     let (beats, moves) = announced(&app);
     let played: Vec<usize> =
         map.beats.iter().enumerate().filter(|(_, b)| b.time > before && b.time <= after).map(|(i, _)| i).collect();
-    assert!(played.len() >= 2, "{played:?}");
+    assert!(played.len() >= 3, "{played:?}");
     assert_eq!(beats, played, "every beat of the hitch is announced");
     for &dancer in &dancers {
         let timeline = app.world().get::<Choreography>(dancer).unwrap().timeline().unwrap().clone();
