@@ -22,7 +22,7 @@ use std::collections::BTreeSet;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use bevy_music_dance::analysis::eval::spearman;
+use bevy_music_dance::analysis::eval::{f_measure, spearman};
 use bevy_music_dance::audio::decode_song;
 use bevy_music_dance::choreo::generate::{GenerateOptions, GeneratedTroupe, Relation, generate};
 use bevy_music_dance::choreo::style::StyleRegistry;
@@ -44,6 +44,9 @@ struct Row {
     knee_deg: f32,
     energy_rho: f64,
     repeats: Option<f64>,
+    /// Section boundaries found within ±3 s of the known ones (F-measure), where a
+    /// `song.sections` file gives them.
+    bounds: Option<f64>,
     longest_run: usize,
     seeds_ok: bool,
 }
@@ -83,12 +86,12 @@ fn run() -> Result<(), String> {
     }
     let rows: Vec<Row> = songs.iter().map(|song| judge(song, &options)).collect::<Result<_, _>>()?;
     println!(
-        "\n| song | min | problems | danced | BAS | strikes | drift mm | lowest mm | knee ° | energy ρ | repeats | run | seeds |"
+        "\n| song | min | problems | danced | BAS | strikes | drift mm | lowest mm | knee ° | energy ρ | repeats | bounds F3 | run | seeds |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in &rows {
         println!(
-            "| {} | {:.1} | {} | {:.1} % | {:.3} | {:.1} % | {:.2} | {:.2} | {:.1} | {:.2} | {} | {} | {} |",
+            "| {} | {:.1} | {} | {:.1} % | {:.3} | {:.1} % | {:.2} | {:.2} | {:.1} | {:.2} | {} | {} | {} | {} |",
             r.name,
             r.minutes,
             r.problems,
@@ -100,6 +103,7 @@ fn run() -> Result<(), String> {
             r.knee_deg,
             r.energy_rho,
             r.repeats.map_or("–".into(), |s| format!("{:.0} %", 100.0 * s)),
+            r.bounds.map_or("–".into(), |f| format!("{f:.2}")),
             r.longest_run,
             if r.seeds_ok { "ok" } else { "FAIL" }
         );
@@ -107,8 +111,16 @@ fn run() -> Result<(), String> {
     let n = rows.len() as f64;
     let mean = |f: &dyn Fn(&Row) -> f64| rows.iter().map(f).sum::<f64>() / n;
     let with_repeats: Vec<f64> = rows.iter().filter_map(|r| r.repeats).collect();
+    let with_bounds: Vec<f64> = rows.iter().filter_map(|r| r.bounds).collect();
+    let mean_of = |v: &[f64], scale: f64, unit: &str| {
+        if v.is_empty() {
+            "–".to_string()
+        } else {
+            format!("{:.2}{unit}", scale * v.iter().sum::<f64>() / v.len() as f64)
+        }
+    };
     println!(
-        "| **mean of {}** | {:.1} | {:.2} | {:.1} % | {:.3} | {:.1} % | {:.2} | {:.2} | {:.1} | {:.2} | {} | {:.1} | {}/{} |",
+        "| **mean of {}** | {:.1} | {:.2} | {:.1} % | {:.3} | {:.1} % | {:.2} | {:.2} | {:.1} | {:.2} | {} | {} | {:.1} | {}/{} |",
         rows.len(),
         mean(&|r| r.minutes),
         mean(&|r| r.problems as f64),
@@ -119,11 +131,8 @@ fn run() -> Result<(), String> {
         mean(&|r| f64::from(r.lowest_mm)),
         mean(&|r| f64::from(r.knee_deg)),
         mean(&|r| r.energy_rho),
-        if with_repeats.is_empty() {
-            "–".to_string()
-        } else {
-            format!("{:.0} %", 100.0 * with_repeats.iter().sum::<f64>() / with_repeats.len() as f64)
-        },
+        mean_of(&with_repeats, 100.0, " %"),
+        mean_of(&with_bounds, 1.0, ""),
         mean(&|r| r.longest_run as f64),
         rows.iter().filter(|r| r.seeds_ok).count(),
         rows.len()
@@ -180,9 +189,19 @@ fn judge(song: &PathBuf, options: &GenerateOptions) -> Result<Row, String> {
         knee_deg: worst.5,
         energy_rho: worst.6,
         repeats: repeated_figures(&generated),
+        bounds: known_sections(song).map(|known| {
+            let found: Vec<f64> = map.structure.section_starts().into_iter().skip(1).collect();
+            f_measure(&known[1.min(known.len())..], &found, 3.0)
+        }),
         longest_run: worst.7,
         seeds_ok: seeds_differ(&map, &generated, options),
     })
+}
+
+/// The section starts a `song.sections` file beside the song lists (seconds, a tab, a label).
+fn known_sections(song: &std::path::Path) -> Option<Vec<f64>> {
+    let text = std::fs::read_to_string(song.with_extension("sections")).ok()?;
+    text.lines().map(|line| line.split('\t').next()?.trim().parse().ok()).collect()
 }
 
 /// The longest run of one move (its sub-movements aside) in a row.

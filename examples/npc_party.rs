@@ -119,8 +119,8 @@ struct Flash {
 #[derive(Resource)]
 struct PartyStarted;
 
-/// The party-goers all dance the lead's part of `troupes/reel.troupe` (it stays on its
-/// spot; the line's part travels back across the floor), two of them a canon some beats late.
+/// The party-goers dance what the plugin writes for the song (`Dancer::auto`: no script), two
+/// of them a canon some beats late.
 const PARTY_GOERS: [(&str, f64, Vec2, Vec2, [f32; 3]); 4] = [
     // name, beats late, waiting outside, place on the floor, colour
     ("Aoife", 0.0, Vec2::new(2.1, 2.8), Vec2::new(-1.9, -0.5), [0.8, 0.2, 0.3]),
@@ -135,18 +135,24 @@ const STROLLERS: [(&str, f32, [f32; 3]); 3] =
 /// The strollers' loop around the hall.
 const LOOP: [Vec2; 4] = [Vec2::new(-5.4, 4.6), Vec2::new(5.4, 4.6), Vec2::new(5.4, -5.4), Vec2::new(-5.4, -5.4)];
 
-fn setup(mut commands: Commands, assets: Res<AssetServer>, presentation: Res<Presentation>) {
-    // The music waits for the player: spawned paused, resumed when the player walks in.
+fn setup(
+    mut commands: Commands,
+    assets: Res<AssetServer>,
+    presentation: Res<Presentation>,
+    options: Res<support::Options>,
+) {
+    // The music waits for the player: spawned paused, resumed when the player walks in. Any
+    // song will do (`--song music/medley.wav`): the dance is written for it.
     let mut playback = SongPlayback::default();
     playback.pause();
-    commands.spawn((SongPlayer::new(assets.load("music/reel.wav")), playback));
-    let troupe: Handle<Troupe> = assets.load("troupes/reel.troupe");
+    let song = options.song.clone().unwrap_or_else(|| "music/reel.wav".into());
+    commands.spawn((SongPlayer::new(assets.load(song)), playback));
     // Everyone is a dancer, so everyone has the built-in character; the walk drives it
     // (the dance on hold) until the dance does.
     let character = |commands: &mut Commands, late: f64, at: Vec2, rgb: [f32; 3]| {
         commands
             .spawn((
-                Dancer::character(troupe.clone(), 1).with_offset_beats(late),
+                Dancer::auto().with_offset_beats(late),
                 DanceOnHold,
                 support::look(rgb),
                 Transform::from_xyz(at.x, 0.0, at.y),

@@ -10,6 +10,7 @@ use bevy::reflect::{ReflectDeserialize, ReflectSerialize};
 
 use crate::analysis::AnalysisSettings;
 use crate::choreo::FootState;
+use crate::choreo::generate::GenerateOptions;
 use crate::choreo::groove::ObjectPose;
 use crate::motion::{Controls, JointTransform};
 
@@ -18,6 +19,9 @@ impl_reflect_opaque!((in bevy_music_dance::motion) Controls(Debug, Clone, Defaul
 impl_reflect_opaque!((in bevy_music_dance::motion) JointTransform(Debug, Clone, PartialEq, Serialize, Deserialize));
 impl_reflect_opaque!(
     (in bevy_music_dance::choreo::groove) ObjectPose(Debug, Clone, PartialEq, Serialize, Deserialize)
+);
+impl_reflect_opaque!(
+    (in bevy_music_dance::choreo::generate) GenerateOptions(Debug, Clone, Default, PartialEq, Serialize, Deserialize)
 );
 impl_reflect_opaque!(
     (in bevy_music_dance::analysis) AnalysisSettings(Debug, Clone, PartialEq, Serialize, Deserialize)

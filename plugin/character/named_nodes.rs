@@ -155,7 +155,7 @@ fn control_names(dancer: &Dancer, troupes: &Assets<Troupe>) -> Option<Vec<(Contr
                     .collect(),
             )
         }
-        DanceSource::Dance(_) | DanceSource::Groove(_) => Some(thesis()),
+        DanceSource::Dance(_) | DanceSource::Groove(_) | DanceSource::Generated { .. } => Some(thesis()),
     }
 }
 

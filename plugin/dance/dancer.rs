@@ -7,6 +7,7 @@ use bevy::ecs::component::{Component, Mutable, StorageType};
 use bevy::prelude::*;
 
 use super::{DanceScript, GrooveScript, Troupe};
+use crate::choreo::generate::GenerateOptions;
 use crate::choreo::{FootState, SampleCursor, TimedMove, Timeline};
 use crate::motion::{Controls, JointTransform};
 
@@ -53,6 +54,14 @@ pub enum DanceSource {
     Dance(Handle<DanceScript>),
     /// A hip-hop mapping script, mapped onto the song's strong and weak beats and dynamics.
     Groove(Handle<GrooveScript>),
+    /// A dance the generator writes for the song ([`generate`](crate::choreo::generate::generate))
+    /// once its beat map is known, and writes again when the song changes.
+    Generated {
+        /// What to generate: the troupe's size, how its dancers relate, the seed.
+        options: GenerateOptions,
+        /// Which dancer of the generated troupe this is (1 = the first; in call and response, the lead).
+        character: u32,
+    },
 }
 
 impl Dancer {
@@ -73,6 +82,18 @@ impl Dancer {
     /// A `.groove` hip-hop mapping script.
     pub fn groove(script: Handle<GrooveScript>) -> Self {
         Self::new(DanceSource::Groove(script))
+    }
+
+    /// A dancer with no script: it dances what the generator writes for its song (the Celtic
+    /// style, every dancer of the app in unison with the same seed).
+    pub fn auto() -> Self {
+        Self::generated(GenerateOptions { dancers: 1, ..GenerateOptions::default() }, 1)
+    }
+
+    /// Dancer `character` (1 = the first) of a troupe the generator writes for the song with
+    /// `options`: e.g. the four dancers of a canon each spawn with their own number.
+    pub fn generated(options: GenerateOptions, character: u32) -> Self {
+        Self::new(DanceSource::Generated { options, character })
     }
 
     /// The song entity this dancer follows, given the app's first song (see [`Dancer::song`]).

@@ -14,9 +14,10 @@ use super::{
 };
 use crate::MusicDanceSettings;
 use crate::analysis::BeatMap;
+use crate::choreo::generate::{Relation, generate};
 use crate::choreo::groove::SceneMotion;
 use crate::choreo::{CompileSettings, GrooveSettings, Timeline, compile, compile_groove, idle_warnings};
-use crate::script::{DancePlan, GroovePlan};
+use crate::script::{DancePlan, GroovePlan, TroupePlan};
 use crate::song::{BeatSource, SongPlayer, SongSpawnOrder};
 
 /// What a timeline was compiled from.
@@ -39,6 +40,8 @@ enum ScriptId {
     Character(AssetId<Troupe>, u32),
     Dance(AssetId<DanceScript>),
     Groove(AssetId<GrooveScript>),
+    /// A generated troupe's character: the options that decide its scripts, and the character.
+    Generated((u64, u32, Relation), u32),
 }
 
 /// A plan to compile: a sequence (Celtic compiler) or a mapping (groove compiler).
@@ -133,6 +136,7 @@ pub(crate) fn assign_timelines(
         let Some((_, player)) = song else { continue };
         let BeatSource::Map(grid) = &player.beats else { continue };
         let Some(beat_map) = beat_maps.get(grid) else { continue };
+        let generated: TroupePlan;
         let (script, plan, script_dynamics) = match &dancer.script {
             DanceSource::Troupe { troupe, character } => {
                 let Some(troupe_asset) = troupes.get(troupe) else { continue };
@@ -146,6 +150,13 @@ pub(crate) fn assign_timelines(
             DanceSource::Groove(groove) => {
                 let Some(asset) = grooves.get(groove) else { continue };
                 (ScriptId::Groove(groove.id()), Plan::Groove(&asset.plan), (true, 0.0))
+            }
+            DanceSource::Generated { options, character } => {
+                let id = ScriptId::Generated(options.script_key(), *character);
+                // Cheap (well under a millisecond for a song), and only when the song or the dancer changed.
+                generated = generate(beat_map, "generated", options).resolve(&styles.styles()).value;
+                let Some(c) = generated.characters.iter().find(|c| c.id == *character) else { continue };
+                (id, Plan::Dance(&c.dance), (c.dynamics, c.offset_beats))
             }
         };
         let key = TimelineKey {
@@ -185,10 +196,16 @@ pub(crate) fn assign_timelines(
                 }
             };
             warnings.extend(idle_warnings(&timeline, beat_map));
+            let asset_path = |path: Option<bevy::asset::AssetPath>| {
+                path.map_or_else(|| "(a script added in code)".to_string(), |p| p.to_string())
+            };
             let (path, character) = match dancer.script {
-                DanceSource::Troupe { ref troupe, character } => (server.get_path(troupe.id()), Some(character)),
-                DanceSource::Dance(ref dance) => (server.get_path(dance.id()), None),
-                DanceSource::Groove(ref groove) => (server.get_path(groove.id()), None),
+                DanceSource::Troupe { ref troupe, character } => {
+                    (asset_path(server.get_path(troupe.id())), Some(character))
+                }
+                DanceSource::Dance(ref dance) => (asset_path(server.get_path(dance.id())), None),
+                DanceSource::Groove(ref groove) => (asset_path(server.get_path(groove.id())), None),
+                DanceSource::Generated { character, .. } => ("(generated for the song)".to_string(), Some(character)),
             };
             let who = character.map(|c| format!("character {c}: ")).unwrap_or_default();
             let messages: Vec<String> = warnings
@@ -201,7 +218,6 @@ pub(crate) fn assign_timelines(
             for message in &messages {
                 warn!("{message}");
             }
-            let path = path.map_or_else(|| "(a script added in code)".to_string(), |p| p.to_string());
             errors.set_warnings(ScriptWarning { path, character, messages });
             let timeline = Arc::new(timeline);
             cache.timelines.insert(key.clone(), timeline.clone());

@@ -473,3 +473,48 @@ fn each_dancer_follows_its_own_song_and_the_rest_follow_the_first() {
     let dancer = app.world().get::<Dancer>(own).unwrap();
     assert_eq!(dancer.followed_song(first_song), Some(second));
 }
+
+#[test]
+fn dancers_with_no_script_dance_what_the_generator_writes_for_their_song() {
+    use bevy_music_dance::choreo::generate::{GenerateOptions, Relation};
+
+    let mut app = app();
+    let server = app.world().resource::<AssetServer>().clone();
+    // No sidecar: the song is analysed (beats and structure), then the dance is written.
+    let song = app.world_mut().spawn(SongPlayer::new(server.load("music/reel.wav"))).id();
+    let auto: Vec<Entity> = (0..2).map(|_| app.world_mut().spawn(Dancer::auto()).id()).collect();
+    let canon = GenerateOptions { dancers: 2, relation: Relation::Canon { beats: 2 }, ..default() };
+    let second = app.world_mut().spawn(Dancer::generated(canon, 2)).id();
+    let all: Vec<Entity> = auto.iter().copied().chain([second]).collect();
+    wait_until(&mut app, |app| all.iter().all(|&d| app.world().get::<Choreography>(d).unwrap().timeline().is_some()));
+    let timeline = |app: &App, d: Entity| app.world().get::<Choreography>(d).unwrap().timeline().unwrap().clone();
+    assert!(std::sync::Arc::ptr_eq(&timeline(&app, auto[0]), &timeline(&app, auto[1])), "one compile for both");
+    // It dances the song from its first beat to its last, on the beat map's grid.
+    let BeatSource::Map(handle) = app.world().get::<SongPlayer>(song).unwrap().beats.clone() else { panic!() };
+    let map = app.world().resource::<Assets<bevy_music_dance::analysis::BeatMap>>().get(&handle).unwrap().clone();
+    assert!(!map.structure.sections.is_empty(), "the analysis found the song's structure");
+    let dance = timeline(&app, auto[0]);
+    let (first, last) = (map.beats[0].time, map.beats.last().unwrap().time);
+    assert!((dance.moves[0].start - first).abs() < 1e-6, "{} vs the first beat {first}", dance.moves[0].start);
+    let end = dance.moves.iter().map(|m| m.slot_end).fold(0.0, f64::max);
+    assert!(end >= last - 1e-6, "the dance ends at {end}, the last beat is at {last}");
+    for (_, m) in dance.moves.iter().enumerate().filter(|(i, m)| m.main == *i) {
+        let beat = map.beat_at(m.start);
+        assert!((2.0 * beat - (2.0 * beat).round()).abs() < 1e-6, "{} at beat {beat}", m.name);
+    }
+    // The canon's second dancer dances the same dance two beats later.
+    let late = timeline(&app, second);
+    assert!((map.beat_at(late.moves[0].start) - map.beat_at(dance.moves[0].start) - 2.0).abs() < 1e-6);
+    assert!(app.world().resource::<bevy_music_dance::dance::ScriptErrors>().warnings.is_empty());
+    // On another song, it dances a dance written for that song.
+    let other = app
+        .world_mut()
+        .spawn(SongPlayer::new(server.load("music/reel.wav")).with_beats(BeatSource::Tempo {
+            bpm: 140.0,
+            first_beat: 0.0,
+            beats_per_bar: 4,
+        }))
+        .id();
+    app.world_mut().get_mut::<Dancer>(auto[1]).unwrap().song = Some(other);
+    wait_until(&mut app, |app| !std::sync::Arc::ptr_eq(&timeline(app, auto[1]), &dance));
+}

@@ -14,6 +14,8 @@ pub mod cells;
 
 use std::fmt::Write as _;
 
+use serde::{Deserialize, Serialize};
+
 use cells::{CELTIC, Cell, Tier};
 
 use crate::analysis::BeatMap;
@@ -32,7 +34,7 @@ const SPEED_TOLERANCE: f32 = 0.5;
 const NEIGHBOUR_TIER: f32 = 0.1;
 
 /// How the dancers of a troupe relate to each other.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Relation {
     /// Everyone dances the same dance at the same time.
     Unison,
@@ -49,7 +51,7 @@ pub enum Relation {
 }
 
 /// Where the dancers stand.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Formation {
     /// One line across the stage.
     Line,
@@ -62,7 +64,7 @@ pub enum Formation {
 }
 
 /// What to generate.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GenerateOptions {
     /// How many dancers (characters of the troupe).
     pub dancers: u32,
@@ -74,6 +76,13 @@ pub struct GenerateOptions {
     pub formation: Formation,
     /// Metres between neighbouring places.
     pub spacing: f32,
+}
+
+impl GenerateOptions {
+    /// What decides the scripts (not the places): equal keys, equal scripts for the same song.
+    pub fn script_key(&self) -> (u64, u32, Relation) {
+        (self.seed, self.dancers.max(1), self.relation)
+    }
 }
 
 impl Default for GenerateOptions {
