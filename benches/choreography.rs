@@ -1,10 +1,15 @@
 //! Timeline compile cost: the thesis's figure 5.2 master script (with its DUALCUT routine),
 //! its dance repeated to fill a 10-minute song whose tempo changes, compiled into one
-//! dancer's timeline.
+//! dancer's timeline. And the generator's cost (goal: a 4-minute song's dance for 16 dancers in
+//! at most 50 ms on one core, analysis excluded): writing the scripts, and writing, resolving
+//! and compiling them, for 16 dancers in unison and 16 with their own figures.
 
 use std::hint::black_box;
 
-use bevy_music_dance::analysis::{BeatMap, ListedBeat};
+use bevy_music_dance::analysis::{AnalysisSettings, BeatMap, ListedBeat, analyze};
+use bevy_music_dance::choreo::compile_troupe;
+use bevy_music_dance::choreo::generate::{GenerateOptions, Relation, generate};
+use bevy_music_dance::synth::render_medley;
 use bevy_music_dance::choreo::style::StyleRegistry;
 use bevy_music_dance::choreo::{CompileSettings, PrimitiveRegistry, compile};
 use bevy_music_dance::script::{DancePlan, MemorySource, ResolveOptions, resolve_troupe};
@@ -49,5 +54,27 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+fn bench_generate(c: &mut Criterion) {
+    // A 4-minute medley, analysed once (beats and structure) outside the timing.
+    let song = render_medley(2026, 240.0, 22_050);
+    let map = analyze(&song.audio, &AnalysisSettings::default()).expect("the medley analyses");
+    let registry = PrimitiveRegistry::celtic();
+    let styles = StyleRegistry::builtin();
+    let settings = CompileSettings::default();
+    eprintln!("medley: {:.1} s, {} bars, {} sections", map.duration, map.bar_count(), map.structure.sections.len());
+    for (name, relation) in [("unison", Relation::Unison), ("variation", Relation::Variation)] {
+        let options = GenerateOptions { dancers: 16, relation, ..GenerateOptions::default() };
+        c.bench_function(&format!("generate 4 min, 16 dancers, {name}"), |b| {
+            b.iter(|| generate(black_box(&map), "medley", &options))
+        });
+        c.bench_function(&format!("generate, resolve and compile 4 min, 16 dancers, {name}"), |b| {
+            b.iter(|| {
+                let plan = generate(black_box(&map), "medley", &options).resolve(&styles).value;
+                compile_troupe(&plan, &map, &registry, &settings)
+            })
+        });
+    }
+}
+
+criterion_group!(benches, bench, bench_generate);
 criterion_main!(benches);
