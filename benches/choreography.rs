@@ -9,10 +9,10 @@ use std::hint::black_box;
 use bevy_music_dance::analysis::{AnalysisSettings, BeatMap, ListedBeat, analyze};
 use bevy_music_dance::choreo::compile_troupe;
 use bevy_music_dance::choreo::generate::{GenerateOptions, Relation, generate};
-use bevy_music_dance::synth::render_medley;
 use bevy_music_dance::choreo::style::StyleRegistry;
 use bevy_music_dance::choreo::{CompileSettings, PrimitiveRegistry, compile};
 use bevy_music_dance::script::{DancePlan, MemorySource, ResolveOptions, resolve_troupe};
+use bevy_music_dance::synth::render_medley;
 use criterion::{Criterion, criterion_group, criterion_main};
 
 const FIG_5_2_TROUPE: &str = include_str!("../tests/fixtures/scripts/fig5_2.troupe");

@@ -190,6 +190,24 @@ fn print_summary(map: &BeatMap) {
         d.spans.len() - crescendos,
         d.loudest.first().map_or("-".into(), |t| format!("{t:.1} s"))
     );
+    let structure = &map.structure;
+    println!(
+        "structure: {} bars in {} phrases, {} sections",
+        structure.bars.len(),
+        structure.phrases.len(),
+        structure.sections.len()
+    );
+    for section in &structure.sections {
+        let bars = &structure.bars[section.first_bar as usize..(section.first_bar + section.bars) as usize];
+        let energy = bars.iter().map(|b| b.energy).sum::<f32>() / bars.len().max(1) as f32;
+        let start = bars.first().map_or(0.0, |b| b.start);
+        println!(
+            "  {} at {start:7.2} s: bars {:3} to {:3}, energy {energy:.2}",
+            section.label,
+            section.first_bar + 1,
+            section.first_bar + section.bars
+        );
+    }
 }
 
 /// The song with a click on every beat (1.5 kHz, 30 ms; strong beats twice as loud), mono float WAV.

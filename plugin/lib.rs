@@ -180,7 +180,7 @@ pub mod prelude {
     pub use crate::choreo::FootState;
     pub use crate::dance::{
         Choreography, DanceOnHold, DanceScript, DanceSource, DanceStyles, Dancer, DancerControls, DancerPose,
-        DynamicsChanged, MoveEnded, MoveStarted, MusicDanceAppExt, ScriptError, SongBeat, Troupe,
+        DynamicsChanged, MoveEnded, MoveStarted, MusicDanceAppExt, ScriptError, SectionStarted, SongBeat, Troupe,
     };
     pub use crate::song::{
         AudioOutputMode, BeatMapReady, BeatSource, Song, SongClock, SongFinished, SongPlayback, SongPlayer, SongState,

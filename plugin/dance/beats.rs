@@ -2,7 +2,7 @@
 
 use bevy::prelude::*;
 
-use super::{DynamicsChanged, SongBeat};
+use super::{DynamicsChanged, SectionStarted, SongBeat};
 use crate::analysis::BeatMap;
 use crate::announce::announce;
 use crate::song::{BeatSource, SongClock, SongPlayer};
@@ -13,14 +13,15 @@ use crate::song::{BeatSource, SongClock, SongPlayer};
 pub struct ReportedLevel(pub u8);
 
 /// Announces a [`SongBeat`] for every beat the song played since the last frame (however
-/// long the frame; none for the beats a seek skips) and a [`DynamicsChanged`] when its level
-/// changes.
+/// long the frame; none for the beats a seek skips), a [`SectionStarted`] on the first beat of
+/// each section of the song's structure, and a [`DynamicsChanged`] when its level changes.
 pub(crate) fn announce_beats(
     mut commands: Commands,
     beat_maps: Res<Assets<BeatMap>>,
     songs: Query<(Entity, &SongPlayer, &SongClock, Option<&ReportedLevel>)>,
     mut beats: MessageWriter<SongBeat>,
     mut dynamics: MessageWriter<DynamicsChanged>,
+    mut sections: MessageWriter<SectionStarted>,
 ) {
     for (song, player, clock, reported) in &songs {
         let BeatSource::Map(handle) = &player.beats else { continue };
@@ -30,6 +31,25 @@ pub(crate) fn announce_beats(
             let first = map.beats.partition_point(|b| b.time <= from);
             let last = map.beats.partition_point(|b| b.time <= to);
             for (index, beat) in map.beats.iter().enumerate().take(last).skip(first) {
+                // The first beat of a section's first bar starts the section.
+                let first_of_bar = index == 0 || map.beats[index - 1].bar != beat.bar;
+                let structure = &map.structure;
+                if let Some(k) =
+                    structure.sections.iter().position(|s| s.first_bar == beat.bar).filter(|_| first_of_bar)
+                {
+                    let section = &structure.sections[k];
+                    let bars = &structure.bars[section.first_bar as usize..(section.first_bar + section.bars) as usize];
+                    let energy = bars.iter().map(|b| b.energy).sum::<f32>() / bars.len().max(1) as f32;
+                    let started = SectionStarted {
+                        song,
+                        index: k,
+                        label: section.label.clone(),
+                        first_bar: section.first_bar,
+                        bars: section.bars,
+                        energy,
+                    };
+                    announce(&mut sections, &mut commands, started);
+                }
                 let beat =
                     SongBeat { song, index, time: beat.time, strong: beat.strong, bar: beat.bar, in_bar: beat.in_bar };
                 announce(&mut beats, &mut commands, beat);

@@ -42,6 +42,27 @@ pub struct DynamicsChanged {
     pub previous: u8,
 }
 
+/// A section of a song (verse, chorus … as the structure analysis found it) has just begun, on
+/// its first downbeat; the event targets the song entity.
+#[derive(Message, EntityEvent, Reflect, Clone, Debug, PartialEq)]
+#[reflect(Debug, PartialEq, Clone)]
+pub struct SectionStarted {
+    /// The song entity.
+    #[event_target]
+    pub song: Entity,
+    /// The section's number in the song's structure (0 = the first).
+    pub index: usize,
+    /// Its label: sections with the same label sound alike (`A`, `B`, `A` again …).
+    pub label: String,
+    /// Its first bar (0 = the song's first bar).
+    pub first_bar: u32,
+    /// How many bars it lasts.
+    pub bars: u32,
+    /// How much is going on in it, 0 (the song's calmest) to 1 (its most intense): the mean
+    /// energy of its bars.
+    pub energy: f32,
+}
+
 /// A dancer's move and the timeline it belongs to (shared, so sending one allocates nothing).
 #[derive(Reflect, Clone, Debug)]
 #[reflect(opaque, Debug, Clone)]

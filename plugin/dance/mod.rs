@@ -17,7 +17,7 @@ pub(crate) use advance::{advance_dancers, hold_dancers};
 pub use beats::ReportedLevel;
 pub(crate) use beats::announce_beats;
 pub use dancer::{Choreography, DanceOnHold, DanceSource, Dancer, DancerControls, DancerPose};
-pub use messages::{DynamicsChanged, MoveEnded, MoveRef, MoveStarted, SongBeat};
+pub use messages::{DynamicsChanged, MoveEnded, MoveRef, MoveStarted, SectionStarted, SongBeat};
 pub use plugin::DancePlugin;
 pub use pose::DancerRig;
 pub(crate) use pose::{set_transform, solve_poses, write_joint_transforms};

@@ -518,3 +518,44 @@ fn dancers_with_no_script_dance_what_the_generator_writes_for_their_song() {
     app.world_mut().get_mut::<Dancer>(auto[1]).unwrap().song = Some(other);
     wait_until(&mut app, |app| !std::sync::Arc::ptr_eq(&timeline(app, auto[1]), &dance));
 }
+
+#[test]
+fn each_section_of_the_song_is_announced_on_its_first_downbeat() {
+    let mut app = app();
+    let server = app.world().resource::<AssetServer>().clone();
+    let song = app.world_mut().spawn(SongPlayer::new(server.load("music/reel.wav"))).id();
+    wait_until(&mut app, |app| {
+        matches!(app.world().get::<SongPlayer>(song).unwrap().beats, BeatSource::Map(_))
+            && song_clock(app, song).is_playing()
+    });
+    let BeatSource::Map(handle) = app.world().get::<SongPlayer>(song).unwrap().beats.clone() else { panic!() };
+    let map = app.world().resource::<Assets<bevy_music_dance::analysis::BeatMap>>().get(&handle).unwrap().clone();
+    // The song played on while it was analysed: from the top.
+    app.world_mut().get_mut::<SongPlayback>(song).unwrap().seek(0.0);
+    app.update();
+    let start = song_clock(&app, song).seconds();
+    let mut seen: Vec<(usize, f64)> = Vec::new();
+    for _ in 0..1500 {
+        app.update();
+        let now = song_clock(&app, song).seconds();
+        for section in app.world().resource::<Messages<SectionStarted>>().iter_current_update_messages() {
+            assert_eq!(section.song, song);
+            seen.push((section.index, now));
+        }
+    }
+    let end = song_clock(&app, song).seconds();
+    let expected: Vec<usize> = map
+        .structure
+        .section_starts()
+        .iter()
+        .enumerate()
+        .filter(|&(_, &t)| t > start && t <= end)
+        .map(|(k, _)| k)
+        .collect();
+    assert!(expected.len() >= 2, "{:?} in ({start}, {end}]", map.structure.section_starts());
+    assert_eq!(seen.iter().map(|s| s.0).collect::<Vec<_>>(), expected);
+    for &(k, at) in &seen {
+        let t = map.structure.section_starts()[k];
+        assert!(at >= t && at - t < 0.05, "section {k} at {t} announced at {at}");
+    }
+}

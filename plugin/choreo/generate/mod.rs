@@ -38,7 +38,8 @@ const NEIGHBOUR_TIER: f32 = 0.1;
 pub enum Relation {
     /// Everyone dances the same dance at the same time.
     Unison,
-    /// The same dance, each dancer this many beats after the one before.
+    /// The same dance, each dancer this many beats after the one before, counted round within a
+    /// bar (in 4/4 with 2 beats: 0, 2, 0, 2 …), so nobody waits longer than a bar to start.
     Canon {
         /// Beats between one dancer and the next.
         beats: u32,
@@ -160,8 +161,10 @@ pub fn generate(map: &BeatMap, name: &str, options: &GenerateOptions) -> Generat
             _ => parts[0].0.clone(),
         }
     };
+    // Canon voices come back round within a bar, so no dancer waits longer than a bar to start.
+    let per_bar = u32::from(map.beats_per_bar());
     let offset = |dancer: u32| match options.relation {
-        Relation::Canon { beats } => (dancer - 1) * beats,
+        Relation::Canon { beats } => (dancer - 1) * beats % per_bar.max(1),
         _ => 0,
     };
     let troupe = troupe_text(name, dancers, file_of, offset);
