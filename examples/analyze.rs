@@ -7,7 +7,9 @@
 // Prints the tempo, beat counts, a dynamics summary and the time taken.
 // `--plot` draws the waveform with its strong beats (red lines, like thesis
 // figure 3.5), a strip of all beats (red = strong, tall; orange = weak, short)
-// and the dynamics levels 1..5 (green). `--beats` writes the beat list
+// and the dynamics levels 1..5 (green), with the song's sections: a dark line at
+// each section start and, under the beat strip, a band coloured by label (sections
+// that sound alike share a colour). `--beats` writes the beat list
 // (time, tab, beat in bar) that madmom and mir_eval read. `--clicks` writes
 // the song with a click on every beat, louder on strong beats, to check the
 // beats by ear.
@@ -287,6 +289,10 @@ mod plot {
     const WEAK: [u8; 3] = [245, 150, 30];
     const LEVEL: [u8; 3] = [40, 160, 70];
     const GRID: [u8; 3] = [220, 220, 220];
+    const SECTION_LINE: [u8; 3] = [60, 60, 60];
+    /// Section colours by label (A, B, C …, then round again).
+    const LABELS: [[u8; 3]; 6] =
+        [[120, 170, 230], [240, 190, 90], [150, 210, 140], [210, 140, 200], [230, 120, 110], [170, 170, 170]];
 
     struct Canvas(Vec<u8>);
 
@@ -334,6 +340,19 @@ mod plot {
             } else {
                 canvas.vertical(x, strip + STRIP_HEIGHT / 2, strip + STRIP_HEIGHT - 8, WEAK);
             }
+        }
+        // Sections: a band under the beat strip in the label's colour, a line at each start.
+        let band = WAVE_HEIGHT + STRIP_HEIGHT;
+        let starts = map.structure.section_starts();
+        for (k, section) in map.structure.sections.iter().enumerate() {
+            let (from, to) = (x_of(starts[k]), starts.get(k + 1).map_or(WIDTH - 1, |&t| x_of(t)));
+            let label = section.label.bytes().next().map_or(0, |b| usize::from(b.saturating_sub(b'A')));
+            for x in from..=to {
+                for y in band..band + GAP - 2 {
+                    canvas.set(x, y, LABELS[label % LABELS.len()]);
+                }
+            }
+            canvas.vertical(from, 0, HEIGHT - 1, SECTION_LINE);
         }
         // Dynamics levels 1..5 as a filled step curve.
         let top = WAVE_HEIGHT + STRIP_HEIGHT + GAP;
