@@ -25,13 +25,7 @@ const USAGE: &str = "usage: choreograph SONG [--dancers N] [--seed S] [--relatio
                      [--formation line|two-lines|circle|grid] [--out DIR]";
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("{message}");
-            ExitCode::FAILURE
-        }
-    }
+    show::exit_code(run())
 }
 
 fn run() -> Result<(), String> {

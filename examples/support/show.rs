@@ -52,6 +52,17 @@ pub fn load(troupe: &Path, song: &Path) -> Result<Show, String> {
     Ok(Show { duration: audio.duration(), beats, characters })
 }
 
+/// The exit status of a command-line example: success, or its error printed and failure.
+pub fn exit_code(result: Result<(), String>) -> std::process::ExitCode {
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("{message}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
 /// The song's beats: its `.beats.ron`, else its `.beats` list with analysed loudness and
 /// structure, else the analysis.
 pub fn beat_map(song: &Path, audio: &Audio) -> Result<BeatMap, String> {

@@ -14,7 +14,7 @@ use super::{
 };
 use crate::MusicDanceSettings;
 use crate::analysis::BeatMap;
-use crate::choreo::generate::{Relation, generate};
+use crate::choreo::generate::{GenerateOptions, Relation, generate};
 use crate::choreo::groove::SceneMotion;
 use crate::choreo::{CompileSettings, GrooveSettings, Timeline, compile, compile_groove, idle_warnings};
 use crate::script::{DancePlan, GroovePlan, TroupePlan};
@@ -48,6 +48,13 @@ enum ScriptId {
 enum Plan<'a> {
     Dance(&'a DancePlan),
     Groove(&'a GroovePlan),
+}
+
+/// Where a dancer's plan comes from: a loaded script (with its `DYNAMICS:` and `OFFSET:`), or
+/// the generator, which writes it only when no compiled timeline matches.
+enum PlanSource<'a> {
+    Script(Plan<'a>, (bool, f64)),
+    Generated(&'a GenerateOptions, u32),
 }
 
 /// Compiled timelines by what they were compiled from, kept while a dancer uses them.
@@ -136,27 +143,23 @@ pub(crate) fn assign_timelines(
         let Some((_, player)) = song else { continue };
         let BeatSource::Map(grid) = &player.beats else { continue };
         let Some(beat_map) = beat_maps.get(grid) else { continue };
-        let generated: TroupePlan;
-        let (script, plan, script_dynamics) = match &dancer.script {
+        let (script, source) = match &dancer.script {
             DanceSource::Troupe { troupe, character } => {
                 let Some(troupe_asset) = troupes.get(troupe) else { continue };
                 let Some(c) = troupe_asset.plan.characters.iter().find(|c| c.id == *character) else { continue };
-                (ScriptId::Character(troupe.id(), *character), Plan::Dance(&c.dance), (c.dynamics, c.offset_beats))
+                let plan = PlanSource::Script(Plan::Dance(&c.dance), (c.dynamics, c.offset_beats));
+                (ScriptId::Character(troupe.id(), *character), plan)
             }
             DanceSource::Dance(dance) => {
                 let Some(asset) = dances.get(dance) else { continue };
-                (ScriptId::Dance(dance.id()), Plan::Dance(&asset.plan), (true, 0.0))
+                (ScriptId::Dance(dance.id()), PlanSource::Script(Plan::Dance(&asset.plan), (true, 0.0)))
             }
             DanceSource::Groove(groove) => {
                 let Some(asset) = grooves.get(groove) else { continue };
-                (ScriptId::Groove(groove.id()), Plan::Groove(&asset.plan), (true, 0.0))
+                (ScriptId::Groove(groove.id()), PlanSource::Script(Plan::Groove(&asset.plan), (true, 0.0)))
             }
             DanceSource::Generated { options, character } => {
-                let id = ScriptId::Generated(options.script_key(), *character);
-                // Cheap (well under a millisecond for a song), and only when the song or the dancer changed.
-                generated = generate(beat_map, "generated", options).resolve(&styles.styles()).value;
-                let Some(c) = generated.characters.iter().find(|c| c.id == *character) else { continue };
-                (id, Plan::Dance(&c.dance), (c.dynamics, c.offset_beats))
+                (ScriptId::Generated(options.script_key(), *character), PlanSource::Generated(options, *character))
             }
         };
         let key = TimelineKey {
@@ -176,6 +179,16 @@ pub(crate) fn assign_timelines(
         let timeline = if let Some(timeline) = cache.timelines.get(&key) {
             timeline.clone()
         } else {
+            // Written here, on a miss only: every dancer of the same options and song shares it.
+            let generated: TroupePlan;
+            let (plan, script_dynamics) = match source {
+                PlanSource::Script(plan, script_dynamics) => (plan, script_dynamics),
+                PlanSource::Generated(options, character) => {
+                    generated = generate(beat_map, "generated", options).resolve(&styles.styles()).value;
+                    let Some(c) = generated.characters.iter().find(|c| c.id == character) else { continue };
+                    (Plan::Dance(&c.dance), (c.dynamics, c.offset_beats))
+                }
+            };
             let compile_settings = CompileSettings {
                 fps: settings.start_frame_rate,
                 dynamics: dancer.dynamics.unwrap_or(script_dynamics.0),
