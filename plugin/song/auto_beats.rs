@@ -54,14 +54,19 @@ pub(crate) fn start_beat_map_tasks(
     server: Res<AssetServer>,
     songs: Res<Assets<Song>>,
     settings: Res<MusicDanceSettings>,
-    players: Query<(Entity, &SongPlayer), Without<BeatMapTask>>,
+    mut players: Query<(Entity, &mut SongPlayer), Without<BeatMapTask>>,
 ) {
-    for (entity, player) in &players {
+    for (entity, mut player) in &mut players {
         if !matches!(player.beats, BeatSource::Auto) {
             continue;
         }
-        let Some(song) = songs.get(&player.song) else { continue };
-        let sidecar = server.get_path(&player.song).map(|path| path.path().with_extension("beats.ron"));
+        let Some(handle) = &player.song else {
+            warn!("a song with no file cannot be analysed: give it a tempo, a beat map or live beats");
+            player.beats = BeatSource::None;
+            continue;
+        };
+        let Some(song) = songs.get(handle) else { continue };
+        let sidecar = server.get_path(handle).map(|path| path.path().with_extension("beats.ron"));
         let task = AsyncComputeTaskPool::get().spawn(find_beat_map(
             server.clone(),
             sidecar,

@@ -1,8 +1,12 @@
-//! Songs: the asset, the audio output, the song entity and its clock.
+//! Songs: the asset, the audio output, the song entity, the sounds its clock can follow,
+//! and the clock.
 
 mod asset;
 mod auto_beats;
 mod beat_map_asset;
+mod followed_sound;
+mod kira_sound;
+mod manual_time;
 mod output;
 mod player;
 mod plugin;
@@ -12,8 +16,10 @@ pub use asset::{Song, SongLoadError, SongLoader};
 pub use auto_beats::{BeatMapOrigin, BeatMapReady};
 pub(crate) use auto_beats::{finish_beat_map_tasks, start_beat_map_tasks};
 pub use beat_map_asset::{BeatMapLoadError, BeatMapLoader};
+pub use followed_sound::{FollowedSound, SoundReading};
+pub use kira_sound::SongSound;
+pub use manual_time::ManualSongTime;
 pub use output::{AudioOutput, AudioOutputMode, SILENT_BUFFER_FRAMES, SILENT_SAMPLE_RATE};
-pub use player::{BeatSource, SongClock, SongFinished, SongPlayback, SongPlayer, SongSpawnOrder, SongState};
+pub use player::{BeatSource, PlayedBy, SongClock, SongFinished, SongPlayback, SongPlayer, SongSpawnOrder, SongState};
 pub(crate) use player::{add_to_spawn_order, remove_from_spawn_order};
 pub use plugin::SongPlugin;
-pub use systems::SongSound;

@@ -1,6 +1,8 @@
 //! The kira audio manager: a real device when the `audio-output` feature is on
 //! and a device opens, otherwise kira's `MockBackend`, stepped from Bevy's real
-//! time so songs advance silently at the right speed. Both run the same code.
+//! time so songs advance silently at the right speed. Both run the same code. It opens when
+//! the plugin first plays a song itself: a game whose music plays elsewhere gets no second
+//! output.
 
 use bevy::prelude::*;
 use kira::PlaySoundError;
@@ -25,10 +27,12 @@ pub enum AudioOutputMode {
     Silent,
 }
 
-/// The audio manager every song plays through.
+/// The audio manager the songs the plugin plays itself play through.
 #[derive(Resource)]
 pub struct AudioOutput {
-    manager: Manager,
+    mode: AudioOutputMode,
+    /// `None` until the first song the plugin plays.
+    manager: Option<Manager>,
 }
 
 enum Manager {
@@ -44,40 +48,31 @@ enum Manager {
 }
 
 impl AudioOutput {
-    /// Opens the output `mode` asks for, falling back to silence with a warning.
-    pub fn open(mode: AudioOutputMode) -> Self {
-        if mode == AudioOutputMode::Auto {
-            #[cfg(feature = "audio-output")]
-            match AudioManager::<kira::backend::cpal::CpalBackend>::new(AudioManagerSettings::default()) {
-                Ok(manager) => return Self { manager: Manager::Device(manager) },
-                Err(error) => warn!("no audio device ({error}); songs will play silently"),
-            }
-            #[cfg(not(feature = "audio-output"))]
-            warn!("built without the `audio-output` feature; songs will play silently");
-        }
-        Self::silent(true)
+    /// The output `mode` asks for, opened when the plugin first plays a song.
+    pub fn new(mode: AudioOutputMode) -> Self {
+        Self { mode, manager: None }
     }
 
-    /// A silent output. With `follow_real_time` false nothing advances unless
+    /// A silent output, open now. With `follow_real_time` false nothing advances unless
     /// [`AudioOutput::render`] is called, which is what deterministic tests want.
     pub fn silent(follow_real_time: bool) -> Self {
-        let settings = AudioManagerSettings {
-            backend_settings: MockBackendSettings { sample_rate: SILENT_SAMPLE_RATE },
-            internal_buffer_size: SILENT_BUFFER_FRAMES,
-            ..Default::default()
-        };
-        let manager = AudioManager::<MockBackend>::new(settings).expect("the mock backend cannot fail to start");
-        Self { manager: Manager::Silent { manager, backlog: 0.0, follow_real_time } }
+        Self { mode: AudioOutputMode::Silent, manager: Some(Manager::silent(follow_real_time)) }
+    }
+
+    /// Whether the output is open (the plugin has played a song itself).
+    pub fn is_open(&self) -> bool {
+        self.manager.is_some()
     }
 
     /// Whether sound reaches a real device.
     pub fn is_device(&self) -> bool {
-        !matches!(self.manager, Manager::Silent { .. })
+        matches!(self.manager, Some(ref manager) if !matches!(manager, Manager::Silent { .. }))
     }
 
-    /// Starts playing `sound`.
+    /// Starts playing `sound`, opening the output first if this is the first song.
     pub fn play(&mut self, sound: StaticSoundData) -> Result<StaticSoundHandle, PlaySoundError<()>> {
-        let handle = match &mut self.manager {
+        let mode = self.mode;
+        let handle = match self.manager.get_or_insert_with(|| Manager::open(mode)) {
             #[cfg(feature = "audio-output")]
             Manager::Device(manager) => manager.play(sound),
             Manager::Silent { manager, .. } => manager.play(sound),
@@ -91,7 +86,7 @@ impl AudioOutput {
 
     /// Advances a silent output by `seconds` of real time (called every frame by the plugin).
     pub(crate) fn advance(&mut self, seconds: f64) {
-        if let Manager::Silent { follow_real_time: true, .. } = self.manager {
+        if let Some(Manager::Silent { follow_real_time: true, .. }) = self.manager {
             self.render(seconds);
         }
     }
@@ -99,10 +94,8 @@ impl AudioOutput {
     /// Renders `seconds` of silent audio now, whole callbacks at a time (the
     /// remainder carries over), then publishes positions as a device callback would.
     /// Does nothing on a real device, whose callbacks come from the sound card.
-    // Without the `audio-output` feature the silent manager is the only variant.
-    #[allow(irrefutable_let_patterns)]
     pub fn render(&mut self, seconds: f64) {
-        if let Manager::Silent { manager, backlog, .. } = &mut self.manager {
+        if let Some(Manager::Silent { manager, backlog, .. }) = &mut self.manager {
             *backlog += seconds.max(0.0) * f64::from(SILENT_SAMPLE_RATE);
             let callbacks = (*backlog / SILENT_BUFFER_FRAMES as f64).floor();
             *backlog -= callbacks * SILENT_BUFFER_FRAMES as f64;
@@ -113,5 +106,31 @@ impl AudioOutput {
             }
             backend.on_start_processing();
         }
+    }
+}
+
+impl Manager {
+    /// Opens what `mode` asks for, falling back to silence with a warning.
+    fn open(mode: AudioOutputMode) -> Self {
+        if mode == AudioOutputMode::Auto {
+            #[cfg(feature = "audio-output")]
+            match AudioManager::<kira::backend::cpal::CpalBackend>::new(AudioManagerSettings::default()) {
+                Ok(manager) => return Self::Device(manager),
+                Err(error) => warn!("no audio device ({error}); songs will play silently"),
+            }
+            #[cfg(not(feature = "audio-output"))]
+            warn!("built without the `audio-output` feature; songs will play silently");
+        }
+        Self::silent(true)
+    }
+
+    fn silent(follow_real_time: bool) -> Self {
+        let settings = AudioManagerSettings {
+            backend_settings: MockBackendSettings { sample_rate: SILENT_SAMPLE_RATE },
+            internal_buffer_size: SILENT_BUFFER_FRAMES,
+            ..Default::default()
+        };
+        let manager = AudioManager::<MockBackend>::new(settings).expect("the mock backend cannot fail to start");
+        Self::Silent { manager, backlog: 0.0, follow_real_time }
     }
 }

@@ -4,35 +4,56 @@ use bevy::prelude::*;
 
 use super::Song;
 use crate::analysis::BeatMap;
-use crate::clock::ClockEstimator;
+use crate::clock::{ClockEstimator, RateMeter};
 
-/// Plays a [`Song`] and keeps its [`SongClock`]. Spawn one per song:
+/// A song entity: the song, who plays it, where its beats come from, and (required) its
+/// [`SongClock`] and [`SongPlayback`]. Spawn one per song:
 ///
 /// ```no_run
 /// # use bevy::prelude::*;
 /// # use bevy_music_dance::prelude::*;
 /// fn start(mut commands: Commands, assets: Res<AssetServer>) {
-///     // Beats from music/reel.beats.ron if it exists, else from analysing the song.
+///     // The plugin plays it; beats from music/reel.beats.ron if it exists, else from analysis.
 ///     commands.spawn(SongPlayer::new(assets.load("music/reel.wav")));
 ///     // Or a known tempo, no analysis:
 ///     commands.spawn(SongPlayer::new(assets.load("music/loop.ogg"))
 ///         .with_beats(BeatSource::Tempo { bpm: 120.0, first_beat: 0.0, beats_per_bar: 4 }));
+///     // Or the game plays it and the clock follows (here a position the game sets itself):
+///     commands.spawn((SongPlayer::following(assets.load("music/reel.wav")), ManualSongTime::default()));
 /// }
 /// ```
 #[derive(Component, Reflect, Clone, Debug)]
 #[reflect(Component, Debug, Clone)]
 #[require(SongClock, SongPlayback)]
 pub struct SongPlayer {
-    /// The song to play.
-    pub song: Handle<Song>,
+    /// The song's audio file: played when [`played_by`](Self::played_by) is the plugin,
+    /// and analysed for its beats with [`BeatSource::Auto`]. `None` for music no file
+    /// describes (its beats come from a known tempo, a map, or the live tracker).
+    pub song: Option<Handle<Song>>,
     /// Where its beat grid comes from (a [`BeatSource::Map`] once it is known).
     pub beats: BeatSource,
+    /// Who plays the song.
+    pub played_by: PlayedBy,
 }
 
 impl SongPlayer {
-    /// Plays `song` with [`BeatSource::Auto`]: its `.beats.ron` if there is one, else analysis.
+    /// The plugin plays `song`, with [`BeatSource::Auto`]: its `.beats.ron` if there is one,
+    /// else analysis.
     pub fn new(song: Handle<Song>) -> Self {
-        Self { song, beats: BeatSource::Auto }
+        Self { song: Some(song), beats: BeatSource::Auto, played_by: PlayedBy::Plugin }
+    }
+
+    /// The game plays `song` itself and the clock follows the sound on the same entity (see
+    /// [`PlayedBy::Game`]); the file gives the beats, as with [`new`](Self::new).
+    pub fn following(song: Handle<Song>) -> Self {
+        Self { played_by: PlayedBy::Game, ..Self::new(song) }
+    }
+
+    /// The game plays music no file describes (procedural, a stream, a microphone): the
+    /// clock follows the sound on the same entity, and the beats must come from
+    /// [`with_beats`](Self::with_beats) (a tempo, a map, or [`BeatSource::Live`]).
+    pub fn without_file() -> Self {
+        Self { song: None, beats: BeatSource::None, played_by: PlayedBy::Game }
     }
 
     /// Takes the beat grid from `beats` instead of [`BeatSource::Auto`].
@@ -40,6 +61,22 @@ impl SongPlayer {
         self.beats = beats;
         self
     }
+}
+
+/// Who plays a [`SongPlayer`]'s music, and so what its clock follows.
+#[derive(Reflect, Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[reflect(Debug, Clone, Default, PartialEq)]
+pub enum PlayedBy {
+    /// The plugin, through its own audio output.
+    #[default]
+    Plugin,
+    /// The game. The clock follows whichever of these is on the song entity: a
+    /// [`SongSound`](super::SongSound) (a Kira sound of the game's own manager), a
+    /// [`ManualSongTime`](super::ManualSongTime), a `bevy_audio` `AudioSink` or
+    /// `SpatialAudioSink` (feature `bevy_audio`), or a
+    /// [`KiraAudioInstance`](super::KiraAudioInstance) of `bevy_kira_audio` (feature
+    /// `bevy_kira_audio`). Until one is there and playing, the song is loading.
+    Game,
 }
 
 /// Where a song's beat grid comes from.
@@ -69,6 +106,9 @@ pub enum BeatSource {
     },
 }
 
+/// Seconds a pause or resume request takes to reach the audio thread, at the most.
+const REQUEST_GRACE: f64 = 0.25;
+
 /// Requests to the song's playback, applied at the start of the next frame's
 /// clock update (so the clock and the audio change together).
 #[derive(Component, Reflect, Clone, Debug, Default)]
@@ -77,6 +117,8 @@ pub struct SongPlayback {
     paused: bool,
     pending_seek: Option<f64>,
     pending_pause: Option<bool>,
+    /// Real time of the last pause or resume request applied.
+    requested_at: f64,
 }
 
 impl SongPlayback {
@@ -108,11 +150,21 @@ impl SongPlayback {
         self.pending_pause.unwrap_or(self.paused)
     }
 
-    pub(crate) fn take_requests(&mut self) -> (Option<bool>, Option<f64>) {
+    /// The requests made since the last frame, applied at real time `now`.
+    pub(crate) fn take_requests(&mut self, now: f64) -> (Option<bool>, Option<f64>) {
         if let Some(paused) = self.pending_pause {
             self.paused = paused;
+            self.requested_at = now;
         }
         (self.pending_pause.take(), self.pending_seek.take())
+    }
+
+    /// A sound the game plays can be paused or resumed by the game directly: once a request
+    /// has had time to reach the audio thread, what the sound does is what counts.
+    pub(crate) fn follow_sound(&mut self, playing: bool, now: f64) {
+        if self.pending_pause.is_none() && now - self.requested_at > REQUEST_GRACE {
+            self.paused = !playing;
+        }
     }
 }
 
@@ -123,6 +175,10 @@ impl SongPlayback {
 pub struct SongClock {
     #[reflect(ignore)]
     pub(crate) estimator: ClockEstimator,
+    #[reflect(ignore)]
+    pub(crate) rate: RateMeter,
+    /// Whether the song's file (if any) has loaded and its grid is set up.
+    pub(crate) prepared: bool,
     pub(crate) seconds: f64,
     pub(crate) previous_seconds: f64,
     pub(crate) jumped: bool,
@@ -180,7 +236,7 @@ impl SongClock {
         self.state == SongState::Playing
     }
 
-    /// Length of the song in seconds (0 while loading).
+    /// Length of the song in seconds (0 while loading, and for music no file describes).
     pub fn duration(&self) -> f64 {
         self.duration
     }

@@ -2,17 +2,18 @@
 
 use bevy::prelude::*;
 
-use super::systems::{advance_silent_output, start_songs, update_clocks};
+use super::systems::{advance_silent_output, follow_sounds, prepare_songs};
 use super::{
-    AudioOutput, AudioOutputMode, BeatMapLoader, BeatMapOrigin, BeatMapReady, BeatSource, Song, SongClock,
-    SongFinished, SongLoader, SongPlayback, SongPlayer, SongSpawnOrder, SongState, add_to_spawn_order,
-    finish_beat_map_tasks, remove_from_spawn_order, start_beat_map_tasks,
+    AudioOutput, AudioOutputMode, BeatMapLoader, BeatMapOrigin, BeatMapReady, BeatSource, ManualSongTime, PlayedBy,
+    Song, SongClock, SongFinished, SongLoader, SongPlayback, SongPlayer, SongSound, SongSpawnOrder, SongState,
+    add_to_spawn_order, finish_beat_map_tasks, remove_from_spawn_order, start_beat_map_tasks,
 };
 use crate::MusicDanceSystems;
 use crate::analysis::BeatMap;
 
-/// Plays every [`SongPlayer`] through the plugin's audio output, finds its beat map (its
-/// `.beats.ron`, or analysis) and keeps its [`SongClock`], in [`MusicDanceSystems::Clock`].
+/// Plays the [`SongPlayer`]s the plugin plays through its audio output, finds each song's
+/// beat map (its `.beats.ron`, or analysis) and keeps its [`SongClock`] following the sound
+/// that plays it, in [`MusicDanceSystems::Clock`].
 /// Part of [`MusicDancePlugin`](crate::MusicDancePlugin).
 #[derive(Clone, Debug, Default)]
 pub struct SongPlugin {
@@ -22,7 +23,7 @@ pub struct SongPlugin {
 
 impl Plugin for SongPlugin {
     fn build(&self, app: &mut App) {
-        app.insert_resource(AudioOutput::open(self.audio_output))
+        app.insert_resource(AudioOutput::new(self.audio_output))
             .init_resource::<SongSpawnOrder>()
             .add_observer(add_to_spawn_order)
             .add_observer(remove_from_spawn_order)
@@ -37,13 +38,21 @@ impl Plugin for SongPlugin {
             .register_type::<SongClock>()
             .register_type::<SongPlayback>()
             .register_type::<SongState>()
+            .register_type::<PlayedBy>()
+            .register_type::<ManualSongTime>()
             .register_type::<BeatSource>()
             .register_type::<BeatMapOrigin>()
             .register_type::<SongFinished>()
             .register_type::<BeatMapReady>()
             .add_systems(
                 PreUpdate,
-                (advance_silent_output, start_songs, start_beat_map_tasks, finish_beat_map_tasks, update_clocks)
+                (
+                    advance_silent_output,
+                    prepare_songs,
+                    start_beat_map_tasks,
+                    finish_beat_map_tasks,
+                    (follow_sounds::<SongSound>, follow_sounds::<ManualSongTime>),
+                )
                     .chain()
                     .in_set(MusicDanceSystems::Clock),
             );

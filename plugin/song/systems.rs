@@ -1,67 +1,74 @@
-//! The clock systems: start songs when loaded, apply playback requests, and
-//! turn kira's audio position into each song's [`SongClock`].
+//! The clock systems: set songs up when their files load, play the ones the plugin plays,
+//! apply playback requests, and turn each followed sound's position into its [`SongClock`].
 
+use bevy::ecs::component::Mutable;
 use bevy::prelude::*;
-use kira::Tween;
-use kira::sound::PlaybackState;
-use kira::sound::static_sound::StaticSoundHandle;
 
-use super::{AudioOutput, BeatSource, Song, SongClock, SongFinished, SongPlayback, SongPlayer, SongState};
+use super::{
+    AudioOutput, BeatSource, FollowedSound, PlayedBy, Song, SongClock, SongFinished, SongPlayback, SongPlayer,
+    SongSound, SongState,
+};
 use crate::MusicDanceSettings;
 use crate::analysis::BeatMap;
 use crate::announce::announce;
 
-/// The kira handle of a playing song.
-#[derive(Component)]
-pub struct SongSound(pub(crate) StaticSoundHandle);
-
-impl SongSound {
-    /// The raw position kira last published, in seconds (stale by up to one
-    /// audio callback; [`SongClock`] is the smoothed value to animate with).
-    pub fn position(&self) -> f64 {
-        self.0.position()
-    }
-}
-
-/// Pauses and resumes without a fade, so the clock and the sound stop together.
-const NO_FADE: Tween =
-    Tween { start_time: kira::StartTime::Immediate, duration: std::time::Duration::ZERO, easing: kira::Easing::Linear };
+/// How long the constant grid of a known tempo lasts for music no file describes, seconds.
+const UNFILED_GRID_SECONDS: f64 = 3600.0;
 
 pub(crate) fn advance_silent_output(time: Res<Time<Real>>, mut output: ResMut<AudioOutput>) {
     output.advance(time.delta_secs_f64());
 }
 
-pub(crate) fn start_songs(
+/// Sets up each new song once its file (if any) has loaded: its length, a known tempo's
+/// grid, and, for the songs the plugin plays, the sound.
+pub(crate) fn prepare_songs(
     mut commands: Commands,
     mut finished: MessageWriter<SongFinished>,
     mut output: ResMut<AudioOutput>,
     songs: Res<Assets<Song>>,
     assets: Res<AssetServer>,
     mut beat_maps: ResMut<Assets<BeatMap>>,
-    mut players: Query<(Entity, &mut SongPlayer, &mut SongClock), Without<SongSound>>,
+    mut players: Query<(Entity, &mut SongPlayer, &mut SongClock)>,
 ) {
     for (entity, mut player, mut clock) in &mut players {
-        if clock.state != SongState::Loading {
+        if clock.prepared {
             continue;
         }
-        let Some(song) = songs.get(&player.song) else {
-            if let Some(bevy::asset::LoadState::Failed(error)) = assets.get_load_state(&player.song) {
-                error!("song failed to load: {error}");
-                clock.state = SongState::Finished;
-                announce(&mut finished, &mut commands, SongFinished { song: entity });
-            }
-            continue;
+        let song = match &player.song {
+            Some(handle) => match songs.get(handle) {
+                Some(song) => Some(song),
+                None => {
+                    if let Some(bevy::asset::LoadState::Failed(error)) = assets.get_load_state(handle) {
+                        error!("song failed to load: {error}");
+                        clock.prepared = true;
+                        clock.state = SongState::Finished;
+                        announce(&mut finished, &mut commands, SongFinished { song: entity });
+                    }
+                    continue;
+                }
+            },
+            None => None,
         };
+        clock.prepared = true;
+        clock.duration = song.map_or(0.0, Song::duration);
         if let BeatSource::Tempo { bpm, first_beat, beats_per_bar } = player.beats {
             // A known tempo is a constant grid: from here on it is like any other beat map.
-            let grid = BeatMap::constant_tempo(bpm, song.duration(), first_beat, beats_per_bar);
+            let seconds = song.map_or(UNFILED_GRID_SECONDS, Song::duration);
+            let grid = BeatMap::constant_tempo(bpm, seconds, first_beat, beats_per_bar);
             player.beats = BeatSource::Map(beat_maps.add(grid));
         }
+        if player.played_by == PlayedBy::Game {
+            continue;
+        }
+        let Some(song) = song else {
+            error!("a song the plugin plays needs a file (SongPlayer::new)");
+            clock.state = SongState::Finished;
+            announce(&mut finished, &mut commands, SongFinished { song: entity });
+            continue;
+        };
         match output.play(song.sound.clone()) {
             Ok(handle) => {
-                clock.duration = song.duration();
-                clock.state = SongState::Playing;
-                commands.entity(entity).insert(SongSound(handle));
+                commands.entity(entity).insert(SongSound::from(handle));
             }
             Err(error) => {
                 error!("cannot play song: {error}");
@@ -72,47 +79,76 @@ pub(crate) fn start_songs(
     }
 }
 
-pub(crate) fn update_clocks(
+/// Real time and settings every followed sound is read with.
+pub(crate) struct ClockFrame<'a> {
+    pub now: f64,
+    pub latency: f64,
+    pub beat_maps: &'a Assets<BeatMap>,
+}
+
+/// Follows every song whose sound is an `S` on the song entity.
+pub(crate) fn follow_sounds<S: Component<Mutability = Mutable> + FollowedSound>(
     mut commands: Commands,
     time: Res<Time<Real>>,
     settings: Res<MusicDanceSettings>,
     beat_maps: Res<Assets<BeatMap>>,
     mut finished: MessageWriter<SongFinished>,
-    mut songs: Query<(Entity, &SongPlayer, &mut SongClock, &mut SongPlayback, &mut SongSound)>,
+    mut songs: Query<(Entity, &SongPlayer, &mut SongClock, &mut SongPlayback, &mut S)>,
 ) {
-    let now = time.elapsed_secs_f64();
+    let frame = ClockFrame { now: time.elapsed_secs_f64(), latency: settings.latency, beat_maps: &beat_maps };
     for (entity, player, mut clock, mut playback, mut sound) in &mut songs {
-        let (pause, seek) = playback.take_requests();
-        match pause {
-            Some(true) => sound.0.pause(NO_FADE),
-            Some(false) => sound.0.resume(NO_FADE),
-            None => {}
-        }
-        if let Some(seconds) = seek {
-            sound.0.seek_to(seconds);
-            clock.estimator.snap(seconds, now);
-        }
-        let playback_state = sound.0.state();
-        let audible = matches!(playback_state, PlaybackState::Playing) && !playback.is_paused();
-        let estimate = clock.estimator.update(sound.0.position(), now, 1.0, audible);
-        clock.previous_seconds = clock.seconds;
-        clock.seconds = estimate - settings.latency;
-        clock.jumped = clock.estimator.jumped();
-        clock.beats = match &player.beats {
-            BeatSource::None | BeatSource::Auto => None,
-            BeatSource::Map(handle) => beat_maps.get(handle).map(|map| map.beat_at(clock.seconds)),
-            BeatSource::Tempo { .. } => None,
-        };
-        let state = if playback_state == PlaybackState::Stopped {
-            SongState::Finished
-        } else if playback.is_paused() {
-            SongState::Paused
-        } else {
-            SongState::Playing
-        };
-        if state == SongState::Finished && clock.state != SongState::Finished {
+        if follow_sound(player, &mut clock, &mut playback, &mut *sound, &frame) {
             announce(&mut finished, &mut commands, SongFinished { song: entity });
         }
-        clock.state = state;
     }
+}
+
+/// Applies the song's playback requests to its sound and moves its clock to where the sound
+/// is. Returns whether the song finished this frame.
+pub(crate) fn follow_sound(
+    player: &SongPlayer,
+    clock: &mut SongClock,
+    playback: &mut SongPlayback,
+    sound: &mut dyn FollowedSound,
+    frame: &ClockFrame,
+) -> bool {
+    if !clock.prepared {
+        return false;
+    }
+    let now = frame.now;
+    let (pause, seek) = playback.take_requests(now);
+    match pause {
+        Some(true) => sound.pause(),
+        Some(false) => sound.resume(),
+        None => {}
+    }
+    if let Some(seconds) = seek {
+        sound.seek(seconds);
+        clock.estimator.snap(seconds, now);
+        clock.rate.restart();
+    }
+    let Some(reading) = sound.reading() else { return false };
+    if player.played_by == PlayedBy::Game {
+        playback.follow_sound(reading.playing, now);
+    }
+    let audible = reading.playing && !playback.is_paused();
+    let rate = reading.speed.unwrap_or_else(|| clock.rate.update(reading.position, now, audible));
+    let estimate = clock.estimator.update(reading.position, now, rate, audible);
+    clock.previous_seconds = clock.seconds;
+    clock.seconds = estimate - frame.latency;
+    clock.jumped = clock.estimator.jumped();
+    clock.beats = match &player.beats {
+        BeatSource::Map(handle) => frame.beat_maps.get(handle).map(|map| map.beat_at(clock.seconds)),
+        BeatSource::None | BeatSource::Auto | BeatSource::Tempo { .. } => None,
+    };
+    let state = if reading.finished {
+        SongState::Finished
+    } else if playback.is_paused() || !reading.playing {
+        SongState::Paused
+    } else {
+        SongState::Playing
+    };
+    let newly_finished = state == SongState::Finished && clock.state != SongState::Finished;
+    clock.state = state;
+    newly_finished
 }
