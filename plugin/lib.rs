@@ -182,8 +182,11 @@ pub mod prelude {
         Choreography, DanceOnHold, DanceScript, DanceSource, DanceStyles, Dancer, DancerControls, DancerPose,
         DynamicsChanged, MoveEnded, MoveStarted, MusicDanceAppExt, ScriptError, SectionStarted, SongBeat, Troupe,
     };
+    #[cfg(feature = "bevy_kira_audio")]
+    pub use crate::song::KiraAudioInstance;
     pub use crate::song::{
-        AudioOutputMode, BeatMapReady, BeatSource, Song, SongClock, SongFinished, SongPlayback, SongPlayer, SongState,
+        AudioOutputMode, BeatMapReady, BeatSource, ManualSongTime, PlayedBy, Song, SongClock, SongFinished,
+        SongPlayback, SongPlayer, SongSound, SongState,
     };
     pub use crate::{MusicDancePlugin, MusicDanceSettings, MusicDanceSystems};
 }

@@ -4,7 +4,11 @@
 mod asset;
 mod auto_beats;
 mod beat_map_asset;
+#[cfg(feature = "bevy_audio")]
+mod bevy_audio_sink;
 mod followed_sound;
+#[cfg(feature = "bevy_kira_audio")]
+mod kira_audio_instance;
 mod kira_sound;
 mod manual_time;
 mod output;
@@ -17,6 +21,8 @@ pub use auto_beats::{BeatMapOrigin, BeatMapReady};
 pub(crate) use auto_beats::{finish_beat_map_tasks, start_beat_map_tasks};
 pub use beat_map_asset::{BeatMapLoadError, BeatMapLoader};
 pub use followed_sound::{FollowedSound, SoundReading};
+#[cfg(feature = "bevy_kira_audio")]
+pub use kira_audio_instance::KiraAudioInstance;
 pub use kira_sound::SongSound;
 pub use manual_time::ManualSongTime;
 pub use output::{AudioOutput, AudioOutputMode, SILENT_BUFFER_FRAMES, SILENT_SAMPLE_RATE};

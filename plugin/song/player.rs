@@ -150,6 +150,12 @@ impl SongPlayback {
         self.pending_pause.unwrap_or(self.paused)
     }
 
+    /// Whether a pause, resume or seek waits to be carried out.
+    #[cfg(feature = "bevy_kira_audio")]
+    pub(crate) fn has_requests(&self) -> bool {
+        self.pending_pause.is_some() || self.pending_seek.is_some()
+    }
+
     /// The requests made since the last frame, applied at real time `now`.
     pub(crate) fn take_requests(&mut self, now: f64) -> (Option<bool>, Option<f64>) {
         if let Some(paused) = self.pending_pause {
@@ -177,7 +183,7 @@ pub struct SongClock {
     pub(crate) estimator: ClockEstimator,
     #[reflect(ignore)]
     pub(crate) rate: RateMeter,
-    /// Whether the song's file (if any) has loaded and its grid is set up.
+    /// Whether the song's file (if any) has loaded (or failed to) and its grid is set up.
     pub(crate) prepared: bool,
     pub(crate) seconds: f64,
     pub(crate) previous_seconds: f64,

@@ -56,5 +56,19 @@ impl Plugin for SongPlugin {
                     .chain()
                     .in_set(MusicDanceSystems::Clock),
             );
+        #[cfg(feature = "bevy_audio")]
+        app.add_systems(
+            PreUpdate,
+            (follow_sounds::<bevy::audio::AudioSink>, follow_sounds::<bevy::audio::SpatialAudioSink>)
+                .after(finish_beat_map_tasks)
+                .in_set(MusicDanceSystems::Clock),
+        );
+        #[cfg(feature = "bevy_kira_audio")]
+        app.register_type::<super::KiraAudioInstance>().add_systems(
+            PreUpdate,
+            super::kira_audio_instance::follow_kira_audio_instances
+                .after(finish_beat_map_tasks)
+                .in_set(MusicDanceSystems::Clock),
+        );
     }
 }

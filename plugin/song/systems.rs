@@ -41,8 +41,15 @@ pub(crate) fn prepare_songs(
                     if let Some(bevy::asset::LoadState::Failed(error)) = assets.get_load_state(handle) {
                         error!("song failed to load: {error}");
                         clock.prepared = true;
-                        clock.state = SongState::Finished;
-                        announce(&mut finished, &mut commands, SongFinished { song: entity });
+                        if matches!(player.beats, BeatSource::Auto) {
+                            player.beats = BeatSource::None;
+                        }
+                        // A song the game plays goes on without its file; one the plugin
+                        // plays cannot.
+                        if player.played_by == PlayedBy::Plugin {
+                            clock.state = SongState::Finished;
+                            announce(&mut finished, &mut commands, SongFinished { song: entity });
+                        }
                     }
                     continue;
                 }
@@ -104,7 +111,8 @@ pub(crate) fn follow_sounds<S: Component<Mutability = Mutable> + FollowedSound>(
 }
 
 /// Applies the song's playback requests to its sound and moves its clock to where the sound
-/// is. Returns whether the song finished this frame.
+/// is (whether or not the song's file has loaded yet). Returns whether the song finished this
+/// frame.
 pub(crate) fn follow_sound(
     player: &SongPlayer,
     clock: &mut SongClock,
@@ -112,9 +120,6 @@ pub(crate) fn follow_sound(
     sound: &mut dyn FollowedSound,
     frame: &ClockFrame,
 ) -> bool {
-    if !clock.prepared {
-        return false;
-    }
     let now = frame.now;
     let (pause, seek) = playback.take_requests(now);
     match pause {

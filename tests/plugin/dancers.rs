@@ -4,7 +4,7 @@ use bevy::prelude::*;
 use bevy_music_dance::analysis::BeatMap;
 use bevy_music_dance::prelude::*;
 
-use crate::support::{app, spawn_reel_with_true_beats, wait_until};
+use crate::support::{app, assert_controls_match_timeline, song_clock, spawn_reel_with_true_beats, wait_until};
 
 /// The bundled song with its true beats, and dancers for characters 1, 2 and 4 of
 /// the demo troupe (4 dances 2's dance two beats late); waits until all dance.
@@ -25,29 +25,6 @@ fn troupe_scene(app: &mut App) -> (Entity, Vec<Entity>, BeatMap) {
         all && song_clock(app, song).is_playing()
     });
     (song, dancers, map)
-}
-
-fn song_clock(app: &App, song: Entity) -> SongClock {
-    app.world().get::<SongClock>(song).unwrap().clone()
-}
-
-/// Each dancer's controls equal its timeline sampled at the song time (±1e-5).
-fn assert_controls_match_timeline(app: &App, song: Entity, dancers: &[Entity]) {
-    let t = song_clock(app, song).seconds();
-    for &dancer in dancers {
-        let timeline = app.world().get::<Choreography>(dancer).unwrap().timeline().unwrap().clone();
-        let expected = timeline.sample(t);
-        let actual = &app.world().get::<DancerControls>(dancer).unwrap().0;
-        for (a, e) in [
-            (actual.left_leg.position, expected.left_leg.position),
-            (actual.right_leg.position, expected.right_leg.position),
-            (actual.upper_body.position, expected.upper_body.position),
-            (actual.locator.position, expected.locator.position),
-        ] {
-            assert!((a - e).length() < 1e-5, "dancer {dancer:?} at {t}: {a} vs {e}");
-        }
-        assert!((actual.locator.yaw - expected.locator.yaw).abs() < 1e-5);
-    }
 }
 
 #[test]

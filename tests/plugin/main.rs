@@ -9,4 +9,5 @@ mod hot_reload;
 mod named_character;
 mod reflection;
 mod script_warnings;
+mod sources;
 mod support;

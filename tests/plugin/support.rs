@@ -60,10 +60,40 @@ pub fn clock(app: &mut App) -> SongClock {
 
 /// Spawns the bundled song with its ground-truth beats as the grid (not yet playing).
 pub fn spawn_reel_with_true_beats(app: &mut App) -> (Entity, BeatMap) {
+    spawn_reel_played_by(app, SongPlayer::new)
+}
+
+/// [`spawn_reel_with_true_beats`], with the song entity made by `player` (which says who
+/// plays it) from the song's handle.
+pub fn spawn_reel_played_by(app: &mut App, player: impl FnOnce(Handle<Song>) -> SongPlayer) -> (Entity, BeatMap) {
     let truth = parse_beat_list(include_str!("../../assets/music/reel.beats")).unwrap();
     let map = BeatMap::from_listed_beats(&truth, 71.0);
     let grid = app.world_mut().resource_mut::<Assets<BeatMap>>().add(map.clone());
     let song = app.world().resource::<AssetServer>().load("music/reel.wav");
-    let entity = app.world_mut().spawn(SongPlayer::new(song).with_beats(BeatSource::Map(grid))).id();
+    let entity = app.world_mut().spawn(player(song).with_beats(BeatSource::Map(grid))).id();
     (entity, map)
+}
+
+/// The clock of song `song`.
+pub fn song_clock(app: &App, song: Entity) -> SongClock {
+    app.world().get::<SongClock>(song).unwrap().clone()
+}
+
+/// Each dancer's controls equal its timeline sampled at the song time (±1e-5).
+pub fn assert_controls_match_timeline(app: &App, song: Entity, dancers: &[Entity]) {
+    let t = song_clock(app, song).seconds();
+    for &dancer in dancers {
+        let timeline = app.world().get::<Choreography>(dancer).unwrap().timeline().unwrap().clone();
+        let expected = timeline.sample(t);
+        let actual = &app.world().get::<DancerControls>(dancer).unwrap().0;
+        for (a, e) in [
+            (actual.left_leg.position, expected.left_leg.position),
+            (actual.right_leg.position, expected.right_leg.position),
+            (actual.upper_body.position, expected.upper_body.position),
+            (actual.locator.position, expected.locator.position),
+        ] {
+            assert!((a - e).length() < 1e-5, "dancer {dancer:?} at {t}: {a} vs {e}");
+        }
+        assert!((actual.locator.yaw - expected.locator.yaw).abs() < 1e-5);
+    }
 }

@@ -1,0 +1,253 @@
+//! Songs the game plays itself: the clock and the dancers follow the game's sound (a position
+//! it sets, a sound on its own Kira manager, a bevy_audio sink, a bevy_kira_audio instance)
+//! through pause, resume, seek and speed changes, and the plugin opens no output of its own.
+
+use bevy::prelude::*;
+use bevy_music_dance::prelude::*;
+use bevy_music_dance::song::AudioOutput;
+
+use crate::support::{FRAME, app, assert_controls_match_timeline, song_clock, spawn_reel_played_by, wait_until};
+
+/// The bundled song, played by the game through `sound`, and one dancer of the demo troupe
+/// following it; runs until the dancer has its dance.
+fn dancing_to(app: &mut App, sound: impl Bundle) -> (Entity, Entity) {
+    let (song, _) = spawn_reel_played_by(app, SongPlayer::following);
+    app.world_mut().entity_mut(song).insert(sound);
+    let troupe: Handle<Troupe> = app.world().resource::<AssetServer>().load("troupes/reel.troupe");
+    let dancer = app.world_mut().spawn(Dancer::character(troupe, 1)).id();
+    wait_until(app, |app| app.world().get::<Choreography>(dancer).unwrap().timeline().is_some());
+    (song, dancer)
+}
+
+/// The clock is within one frame of where the game's sound is, and the dancer's controls are
+/// its timeline sampled at the clock.
+fn assert_follows(app: &App, song: Entity, dancer: Entity, position: f64) {
+    let clock = song_clock(app, song);
+    assert!((clock.seconds() - position).abs() <= FRAME + 1e-9, "clock {} vs sound {position}", clock.seconds());
+    assert_controls_match_timeline(app, song, &[dancer]);
+}
+
+fn assert_no_output_opened(app: &App) {
+    assert!(!app.world().resource::<AudioOutput>().is_open(), "the plugin opened an output of its own");
+}
+
+fn finished_songs(app: &App) -> usize {
+    app.world().resource::<Messages<SongFinished>>().iter_current_update_messages().count()
+}
+
+#[test]
+fn a_position_the_game_sets_is_followed_through_speed_pause_seek_and_the_end() {
+    let mut app = app();
+    let (song, dancer) = dancing_to(&mut app, ManualSongTime::default());
+    // The game's own timeline: advanced by the game every frame, at the speed it sets.
+    let step = |app: &mut App| {
+        let mut time = app.world_mut().get_mut::<ManualSongTime>(song).unwrap();
+        if time.playing {
+            time.seconds += FRAME * time.speed;
+        }
+        let position = time.seconds;
+        app.update();
+        position
+    };
+    for _ in 0..120 {
+        let position = step(&mut app);
+        assert_follows(&app, song, dancer, position);
+    }
+    assert!(song_clock(&app, song).is_playing());
+    app.world_mut().get_mut::<ManualSongTime>(song).unwrap().speed = 1.5;
+    for _ in 0..120 {
+        let position = step(&mut app);
+        assert_follows(&app, song, dancer, position);
+    }
+    // The game pauses: the clock and the dancer hold.
+    app.world_mut().get_mut::<ManualSongTime>(song).unwrap().playing = false;
+    let held = step(&mut app);
+    assert_eq!(song_clock(&app, song).state(), SongState::Paused);
+    let frozen = app.world().get::<DancerControls>(dancer).unwrap().0;
+    for _ in 0..30 {
+        step(&mut app);
+        assert_eq!(song_clock(&app, song).seconds(), held);
+        assert_eq!(app.world().get::<DancerControls>(dancer).unwrap().0, frozen);
+    }
+    app.world_mut().get_mut::<ManualSongTime>(song).unwrap().playing = true;
+    for _ in 0..30 {
+        let position = step(&mut app);
+        assert_follows(&app, song, dancer, position);
+    }
+    // A seek through SongPlayback reaches the game's timeline, which goes on from there.
+    app.world_mut().get_mut::<SongPlayback>(song).unwrap().seek(40.0);
+    app.update();
+    assert_eq!(app.world().get::<ManualSongTime>(song).unwrap().seconds, 40.0);
+    assert!(song_clock(&app, song).jumped());
+    for _ in 0..30 {
+        let position = step(&mut app);
+        assert_follows(&app, song, dancer, position);
+    }
+    app.world_mut().get_mut::<SongPlayback>(song).unwrap().pause();
+    app.update();
+    assert!(!app.world().get::<ManualSongTime>(song).unwrap().playing);
+    app.world_mut().get_mut::<ManualSongTime>(song).unwrap().finished = true;
+    app.update();
+    assert_eq!(song_clock(&app, song).state(), SongState::Finished);
+    assert_eq!(finished_songs(&app), 1);
+    assert_no_output_opened(&app);
+}
+
+/// A Kira manager of the game's own on the mock backend, whose audio thread the test plays:
+/// a callback of 1 ms at a time, as much audio as real time has passed.
+mod own_kira_manager {
+    use kira::backend::mock::{MockBackend, MockBackendSettings};
+    use kira::sound::static_sound::StaticSoundData;
+    use kira::{AudioManager, AudioManagerSettings, Tween};
+
+    use super::*;
+
+    struct GameAudio {
+        manager: AudioManager<MockBackend>,
+        backlog: f64,
+    }
+
+    impl GameAudio {
+        fn new() -> Self {
+            let settings = AudioManagerSettings {
+                backend_settings: MockBackendSettings { sample_rate: 48_000 },
+                internal_buffer_size: 48,
+                ..Default::default()
+            };
+            Self { manager: AudioManager::new(settings).unwrap(), backlog: 0.0 }
+        }
+
+        fn render(&mut self, seconds: f64) {
+            self.backlog += seconds * 1000.0;
+            let backend = self.manager.backend_mut();
+            while self.backlog >= 1.0 {
+                backend.on_start_processing();
+                backend.process();
+                self.backlog -= 1.0;
+            }
+            backend.on_start_processing();
+        }
+    }
+
+    fn position(app: &App, song: Entity) -> f64 {
+        app.world().get::<SongSound>(song).unwrap().position()
+    }
+
+    #[test]
+    fn a_sound_on_the_game_s_own_kira_manager_is_followed_at_its_speed() {
+        let mut app = app();
+        let mut audio = GameAudio::new();
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/music/reel.wav");
+        let mut handle = audio.manager.play(StaticSoundData::from_file(path).unwrap()).unwrap();
+        audio.render(0.0);
+        // Kira's handles do not say their speed: the clock measures it.
+        handle.set_playback_rate(1.25, Tween { duration: std::time::Duration::ZERO, ..Default::default() });
+        let (song, dancer) = dancing_to(&mut app, SongSound::from(handle));
+        let mut step = |app: &mut App| {
+            audio.render(FRAME);
+            app.update();
+        };
+        for frame in 0..300 {
+            step(&mut app);
+            let sound = position(&app, song);
+            // Within a frame once the speed is measured (a quarter second) and the lag it
+            // left has been caught up.
+            if frame >= 40 {
+                assert_follows(&app, song, dancer, sound);
+            }
+            if frame >= 180 {
+                let error = (song_clock(&app, song).seconds() - sound).abs();
+                assert!(error < 0.005, "frame {frame}: {error} s behind a sound at 1.25x");
+            }
+        }
+        app.world_mut().get_mut::<SongPlayback>(song).unwrap().pause();
+        step(&mut app);
+        step(&mut app);
+        let held = song_clock(&app, song).seconds();
+        for _ in 0..30 {
+            step(&mut app);
+            assert_eq!(song_clock(&app, song).seconds(), held);
+        }
+        assert_eq!(song_clock(&app, song).state(), SongState::Paused);
+        let playback = app.world_mut().get_mut::<SongPlayback>(song).unwrap().into_inner();
+        playback.resume();
+        playback.seek(30.0);
+        step(&mut app);
+        step(&mut app);
+        assert!((position(&app, song) - 30.0).abs() < 0.1, "the seek reached the game's sound");
+        for _ in 0..60 {
+            step(&mut app);
+            assert_follows(&app, song, dancer, position(&app, song));
+        }
+        assert_no_output_opened(&app);
+    }
+}
+
+/// bevy_audio's sink over a rodio player with no device: the test pulls its samples the way
+/// the device callback does.
+#[cfg(feature = "bevy_audio")]
+mod bevy_audio_sink {
+    use std::num::NonZero;
+
+    use bevy::audio::{AudioSink, AudioSinkPlayback};
+    use rodio::buffer::SamplesBuffer;
+
+    use super::*;
+
+    const RATE: u32 = 48_000;
+
+    #[test]
+    fn a_bevy_audio_sink_is_followed_when_the_game_pauses_it_seeks_it_and_speeds_it_up() {
+        let mut app = app();
+        let (player, mut device) = rodio::Player::new();
+        let silence = vec![0.0_f32; RATE as usize * 71];
+        player.append(SamplesBuffer::new(NonZero::new(1).unwrap(), NonZero::new(RATE).unwrap(), silence));
+        let (song, dancer) = dancing_to(&mut app, AudioSink::new(player));
+        let mut backlog = 0.0;
+        let mut step = |app: &mut App| {
+            backlog += FRAME * f64::from(RATE);
+            while backlog >= 1.0 {
+                device.next();
+                backlog -= 1.0;
+            }
+            app.update();
+        };
+        let position = |app: &App| app.world().get::<AudioSink>(song).unwrap().position().as_secs_f64();
+        for _ in 0..120 {
+            step(&mut app);
+            assert_follows(&app, song, dancer, position(&app));
+        }
+        // The game pauses its sink itself: the clock holds.
+        app.world().get::<AudioSink>(song).unwrap().pause();
+        step(&mut app);
+        let held = song_clock(&app, song).seconds();
+        for _ in 0..30 {
+            step(&mut app);
+            assert_eq!(song_clock(&app, song).seconds(), held);
+        }
+        assert_eq!(song_clock(&app, song).state(), SongState::Paused);
+        app.world().get::<AudioSink>(song).unwrap().play();
+        app.world().get::<AudioSink>(song).unwrap().set_speed(1.5);
+        for _ in 0..120 {
+            step(&mut app);
+            assert_follows(&app, song, dancer, position(&app));
+        }
+        app.world_mut().get_mut::<SongPlayback>(song).unwrap().seek(50.0);
+        step(&mut app);
+        step(&mut app);
+        assert!((position(&app, song) - 50.0).abs() < 0.1, "the seek reached the sink");
+        for _ in 0..60 {
+            step(&mut app);
+            assert_follows(&app, song, dancer, position(&app));
+        }
+        // Played to the end: the sink is empty and the song finishes, once.
+        let mut finished = 0;
+        for _ in 0..60 * 30 {
+            step(&mut app);
+            finished += finished_songs(&app);
+        }
+        assert_eq!(song_clock(&app, song).state(), SongState::Finished);
+        assert_eq!(finished, 1);
+        assert_no_output_opened(&app);
+    }
+}
