@@ -5,6 +5,7 @@ mod beat_list;
 mod beat_map;
 mod error;
 pub mod eval;
+pub mod live;
 mod settings;
 pub mod structure;
 pub mod thesis;
