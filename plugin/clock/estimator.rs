@@ -80,6 +80,12 @@ impl ClockEstimator {
 
     fn follow(&mut self, raw: f64, now: f64, rate: f64, playing: bool) -> f64 {
         let raw = if raw.is_finite() { raw } else { self.last_raw };
+        if self.anchor.is_none() {
+            // The first reading: the sound starts here, whenever that is in real time.
+            self.hold(raw, now);
+            self.last_raw = raw;
+            return raw;
+        }
         if let Some(deadline) = self.seek_pending_until {
             let speed = if playing { rate } else { 0.0 };
             let expected = self.anchor.map_or(raw, |(pos, at)| pos + (now - at) * speed);
@@ -219,6 +225,14 @@ mod tests {
         assert!(!clock.jumped());
         clock.update(20.0, 3.1, 1.0, false);
         assert!(clock.jumped());
+    }
+
+    #[test]
+    fn a_sound_that_starts_late_in_real_time_starts_the_clock_where_it_is() {
+        let mut clock = ClockEstimator::default();
+        assert_eq!(clock.update(0.02, 0.04, 1.0, true), 0.02);
+        assert!(!clock.jumped());
+        assert!((clock.update(0.02, 0.05, 1.0, true) - 0.03).abs() < 1e-9);
     }
 
     #[test]

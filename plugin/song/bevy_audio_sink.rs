@@ -13,7 +13,9 @@ fn sink_reading(sink: &impl AudioSinkPlayback) -> SoundReading {
         position: sink.position().as_secs_f64(),
         playing: !sink.is_paused() && !finished,
         finished,
-        speed: Some(f64::from(sink.speed())),
+        // Not the sink's speed: rodio 0.22 counts a sped-up sink's position in played time
+        // (one second a second at any speed), so the clock measures how the position moves.
+        speed: None,
     }
 }
 

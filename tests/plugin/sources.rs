@@ -183,67 +183,132 @@ mod own_kira_manager {
     }
 }
 
-/// bevy_audio's sink over a rodio player with no device: the test pulls its samples the way
-/// the device callback does.
+/// bevy_audio's sink over a rodio player with no device: a thread of the test pulls its
+/// samples the way a device's callback does.
 #[cfg(feature = "bevy_audio")]
 mod bevy_audio_sink {
     use std::num::NonZero;
+    use std::sync::mpsc;
 
     use bevy::audio::{AudioSink, AudioSinkPlayback};
+    use rodio::Source;
     use rodio::buffer::SamplesBuffer;
 
     use super::*;
 
     const RATE: u32 = 48_000;
 
+    enum Command {
+        /// Play this much real time, then say so.
+        Play(f64),
+        /// Play on, a millisecond at a time, until told to stop (rodio's seek waits for the
+        /// audio thread to carry it out).
+        PlayUntilStopped,
+        Stop,
+    }
+
+    /// The device thread.
+    struct Device {
+        commands: mpsc::Sender<Command>,
+        played: mpsc::Receiver<()>,
+    }
+
+    impl Device {
+        fn start(mut output: rodio::queue::SourcesQueueOutput) -> Self {
+            let (commands, received) = mpsc::channel();
+            let (done, played) = mpsc::channel();
+            std::thread::spawn(move || {
+                // A device resamples what it is given: real time takes samples at the rate
+                // the queue says it plays at.
+                let mut backlog = 0.0;
+                let mut play = |seconds: f64, output: &mut rodio::queue::SourcesQueueOutput| {
+                    backlog += seconds * f64::from(output.sample_rate().get());
+                    while backlog >= 1.0 {
+                        output.next();
+                        backlog -= 1.0;
+                    }
+                };
+                while let Ok(command) = received.recv() {
+                    match command {
+                        Command::Play(seconds) => play(seconds, &mut output),
+                        Command::PlayUntilStopped => {
+                            while !matches!(received.try_recv(), Ok(Command::Stop)) {
+                                play(0.001, &mut output);
+                            }
+                        }
+                        Command::Stop => {}
+                    }
+                    if done.send(()).is_err() {
+                        return;
+                    }
+                }
+            });
+            Self { commands, played }
+        }
+
+        /// Plays a frame of audio, then runs the app's frame.
+        fn step(&self, app: &mut App) {
+            self.commands.send(Command::Play(FRAME)).unwrap();
+            self.played.recv().unwrap();
+            app.update();
+        }
+
+        /// Runs the app's frame while the audio plays on (a frame that seeks).
+        fn step_playing(&self, app: &mut App) {
+            self.commands.send(Command::PlayUntilStopped).unwrap();
+            app.update();
+            self.commands.send(Command::Stop).unwrap();
+            self.played.recv().unwrap();
+        }
+    }
+
     #[test]
     fn a_bevy_audio_sink_is_followed_when_the_game_pauses_it_seeks_it_and_speeds_it_up() {
         let mut app = app();
-        let (player, mut device) = rodio::Player::new();
+        let (player, output) = rodio::Player::new();
         let silence = vec![0.0_f32; RATE as usize * 71];
         player.append(SamplesBuffer::new(NonZero::new(1).unwrap(), NonZero::new(RATE).unwrap(), silence));
+        let device = Device::start(output);
         let (song, dancer) = dancing_to(&mut app, AudioSink::new(player));
-        let mut backlog = 0.0;
-        let mut step = |app: &mut App| {
-            backlog += FRAME * f64::from(RATE);
-            while backlog >= 1.0 {
-                device.next();
-                backlog -= 1.0;
-            }
-            app.update();
-        };
         let position = |app: &App| app.world().get::<AudioSink>(song).unwrap().position().as_secs_f64();
         for _ in 0..120 {
-            step(&mut app);
+            device.step(&mut app);
             assert_follows(&app, song, dancer, position(&app));
         }
         // The game pauses its sink itself: the clock holds.
         app.world().get::<AudioSink>(song).unwrap().pause();
-        step(&mut app);
+        device.step(&mut app);
         let held = song_clock(&app, song).seconds();
         for _ in 0..30 {
-            step(&mut app);
+            device.step(&mut app);
             assert_eq!(song_clock(&app, song).seconds(), held);
         }
         assert_eq!(song_clock(&app, song).state(), SongState::Paused);
+        // It resumes at one and a half times the speed. rodio counts a sped-up sink's position
+        // in played time, and the clock follows the position the sink reports.
         app.world().get::<AudioSink>(song).unwrap().play();
         app.world().get::<AudioSink>(song).unwrap().set_speed(1.5);
         for _ in 0..120 {
-            step(&mut app);
+            device.step(&mut app);
             assert_follows(&app, song, dancer, position(&app));
         }
+        // Back to normal speed (rodio seeks a sped-up sink in played time too), then a seek
+        // through SongPlayback.
+        app.world().get::<AudioSink>(song).unwrap().set_speed(1.0);
+        device.step(&mut app);
         app.world_mut().get_mut::<SongPlayback>(song).unwrap().seek(50.0);
-        step(&mut app);
-        step(&mut app);
-        assert!((position(&app, song) - 50.0).abs() < 0.1, "the seek reached the sink");
+        device.step_playing(&mut app);
+        device.step(&mut app);
+        // The device played on while the (debug-built) frame ran.
+        assert!((position(&app) - 50.0).abs() < 0.5, "the seek reached the sink: {}", position(&app));
         for _ in 0..60 {
-            step(&mut app);
+            device.step(&mut app);
             assert_follows(&app, song, dancer, position(&app));
         }
         // Played to the end: the sink is empty and the song finishes, once.
         let mut finished = 0;
         for _ in 0..60 * 30 {
-            step(&mut app);
+            device.step(&mut app);
             finished += finished_songs(&app);
         }
         assert_eq!(song_clock(&app, song).state(), SongState::Finished);
