@@ -234,6 +234,7 @@ mod bevy_audio_sink {
                         Command::PlayUntilStopped => {
                             while !matches!(received.try_recv(), Ok(Command::Stop)) {
                                 play(0.001, &mut output);
+                                std::thread::sleep(std::time::Duration::from_millis(1));
                             }
                         }
                         Command::Stop => {}
@@ -299,8 +300,9 @@ mod bevy_audio_sink {
         app.world_mut().get_mut::<SongPlayback>(song).unwrap().seek(50.0);
         device.step_playing(&mut app);
         device.step(&mut app);
-        // The device played on while the (debug-built) frame ran.
-        assert!((position(&app) - 50.0).abs() < 0.5, "the seek reached the sink: {}", position(&app));
+        // The device played on, in real time, while the frame ran (it was near 4 s before).
+        let sought = position(&app);
+        assert!((50.0..55.0).contains(&sought), "the seek reached the sink: {sought}");
         for _ in 0..60 {
             device.step(&mut app);
             assert_follows(&app, song, dancer, position(&app));
@@ -310,6 +312,79 @@ mod bevy_audio_sink {
         for _ in 0..60 * 30 {
             device.step(&mut app);
             finished += finished_songs(&app);
+        }
+        assert_eq!(song_clock(&app, song).state(), SongState::Finished);
+        assert_eq!(finished, 1);
+        assert_no_output_opened(&app);
+    }
+}
+
+/// bevy_kira_audio with its own output, on ALSA's null device (`.ci/run` sets
+/// `ALSA_CONFIG_PATH=tests/fixtures/alsa-null.conf`), which plays faster than real time: the
+/// clock is checked against the instance's position where that holds still (paused, after a
+/// seek), and to play on while the instance plays.
+#[cfg(feature = "bevy_kira_audio")]
+mod kira_audio_instance {
+    use bevy_kira_audio::prelude::{Audio, AudioControl, AudioInstance, AudioPlugin, AudioSource, AudioTween};
+
+    use super::*;
+
+    fn instance_position(app: &App, instance: &Handle<AudioInstance>) -> Option<f64> {
+        app.world().resource::<Assets<AudioInstance>>().get(instance).and_then(|i| i.state().position())
+    }
+
+    #[test]
+    fn a_bevy_kira_audio_instance_is_followed_through_pause_seek_resume_and_stop() {
+        let mut app = crate::support::app_with_plugins(MusicDancePlugin::default(), AudioPlugin);
+        let source: Handle<AudioSource> = app.world().resource::<AssetServer>().load("music/reel.wav");
+        wait_until(&mut app, |app| app.world().resource::<Assets<AudioSource>>().get(&source).is_some());
+        let instance = app.world().resource::<Audio>().play(source).paused().handle();
+        let (song, dancer) = dancing_to(&mut app, KiraAudioInstance(instance.clone()));
+        app.update();
+        assert!(
+            instance_position(&app, &instance).is_some(),
+            "bevy_kira_audio opened no output: give it a device (ALSA_CONFIG_PATH=tests/fixtures/alsa-null.conf)"
+        );
+        // Paused at the start: the clock is where the instance is and holds.
+        wait_until(&mut app, |app| song_clock(app, song).state() == SongState::Paused);
+        let held = instance_position(&app, &instance).unwrap();
+        assert_follows(&app, song, dancer, held);
+        // A seek through SongPlayback: the clock is there at once (Kira moves a paused sound
+        // when it plays again), and the instance plays on from there once resumed.
+        app.world_mut().get_mut::<SongPlayback>(song).unwrap().seek(20.0);
+        app.update();
+        assert_follows(&app, song, dancer, 20.0);
+        app.world_mut().get_mut::<SongPlayback>(song).unwrap().resume();
+        wait_until(&mut app, |app| instance_position(app, &instance).is_some_and(|p| p >= 20.0));
+        // Playing: the clock plays on (the null device's time is not the test's real time, so
+        // only where the instance holds still is the clock compared with it).
+        for _ in 0..30 {
+            app.update();
+            assert!(song_clock(&app, song).is_playing());
+            assert_controls_match_timeline(&app, song, &[dancer]);
+        }
+        assert!(song_clock(&app, song).seconds() > 20.0, "the clock did not play on");
+        // Paused by the game through bevy_kira_audio itself: the clock holds where it stopped.
+        app.world_mut()
+            .resource_mut::<Assets<AudioInstance>>()
+            .get_mut(&instance)
+            .unwrap()
+            .pause(AudioTween::linear(default()));
+        wait_until(&mut app, |app| song_clock(app, song).state() == SongState::Paused);
+        app.update();
+        let stopped_at = instance_position(&app, &instance).unwrap();
+        assert_follows(&app, song, dancer, stopped_at);
+        // Stopped: the song finishes, once.
+        app.world_mut()
+            .resource_mut::<Assets<AudioInstance>>()
+            .get_mut(&instance)
+            .unwrap()
+            .stop(AudioTween::linear(default()));
+        let mut finished = 0;
+        for _ in 0..60 {
+            app.update();
+            finished += finished_songs(&app);
+            std::thread::sleep(std::time::Duration::from_millis(2));
         }
         assert_eq!(song_clock(&app, song).state(), SongState::Finished);
         assert_eq!(finished, 1);

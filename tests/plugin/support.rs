@@ -16,12 +16,18 @@ pub fn app() -> App {
 
 /// [`app`] with the plugin configured as given (its output made silent).
 pub fn app_with(plugin: MusicDancePlugin) -> App {
+    app_with_plugins(plugin, ())
+}
+
+/// [`app_with`], with more plugins (another crate's audio).
+pub fn app_with_plugins<M>(plugin: MusicDancePlugin, more: impl bevy::app::Plugins<M>) -> App {
     let mut app = App::new();
     app.add_plugins((
         MinimalPlugins,
         AssetPlugin { file_path: concat!(env!("CARGO_MANIFEST_DIR"), "/assets").into(), ..default() },
         MusicDancePlugin { audio_output: AudioOutputMode::Silent, ..plugin },
     ))
+    .add_plugins(more)
     .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(FRAME)));
     app.finish();
     app.cleanup();
