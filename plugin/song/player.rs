@@ -73,9 +73,9 @@ pub enum PlayedBy {
     /// The game. The clock follows whichever of these is on the song entity: a
     /// [`SongSound`](super::SongSound) (a Kira sound of the game's own manager), a
     /// [`ManualSongTime`](super::ManualSongTime), a `bevy_audio` `AudioSink` or
-    /// `SpatialAudioSink` (feature `bevy_audio`), or a
-    /// [`KiraAudioInstance`](super::KiraAudioInstance) of `bevy_kira_audio` (feature
-    /// `bevy_kira_audio`). Until one is there and playing, the song is loading.
+    /// `SpatialAudioSink` (feature `bevy_audio`), or a `KiraAudioInstance` of
+    /// `bevy_kira_audio` (feature `bevy_kira_audio`). Until one is there and playing, the
+    /// song is loading. `docs/music-sources.md` compares them.
     Game,
 }
 
