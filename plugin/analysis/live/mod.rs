@@ -22,12 +22,16 @@
 //! tracker: no beats are announced until the music has sounded `lock_seconds` again. See
 //! `docs/analysis.md` ("The live tracker") for the measured accuracy and latency.
 
+// The offline front end's K-weighting, compiled once more here: `auto::kweight` is private to
+// `auto`, and a second copy of the filter design would drift from the first.
+#[allow(clippy::duplicate_mod, reason = "shares auto/kweight.rs instead of copying it")]
 #[path = "../auto/kweight.rs"]
 mod kweight;
 mod loudness;
 mod meter;
 mod novelty;
 mod onset;
+mod phase;
 mod score;
 mod tempo;
 #[cfg(test)]
@@ -39,6 +43,7 @@ use loudness::Loudness;
 use meter::Meter;
 use novelty::Novelty;
 use onset::OnsetStream;
+use phase::PhaseCheck;
 use score::CumulativeScore;
 use tempo::{TempoSetup, TempoTracker};
 
@@ -80,6 +85,15 @@ pub struct LiveParams {
     pub tempo_memory_seconds: f64,
     /// A tempo peak must score this many times the current one's to replace it.
     pub tempo_hysteresis: f64,
+    /// The least weight the song's tempo salience so far gives a tempo (1: salience unused).
+    pub salience_floor: f64,
+    /// The tempo scores weigh the autocorrelation at lag `l` by `1 - l / taper` (in seconds), as
+    /// the offline tempogram's windows of this length do.
+    pub tempo_taper_seconds: f64,
+    /// Seconds of onset history the duple/triple level check folds.
+    pub level_seconds: f64,
+    /// A level 2/3 or 3/2 as fast needs this many times the onset rate on its beat grid.
+    pub level_margin: f64,
     /// Seconds between tempo re-estimates.
     pub tempo_update_seconds: f64,
     /// Seconds of sound before the first beat is announced (and again after a silence).
@@ -98,6 +112,12 @@ pub struct LiveParams {
     pub silence_seconds: f64,
     /// Width of one loudness level, LU (level 3 is the loudness so far).
     pub level_step_lu: f64,
+    /// Beats over which the half-beat phase evidence fades to 1/e.
+    pub phase_memory_beats: f64,
+    /// Beats measured before the phase check may move the beats (and again after a move).
+    pub phase_min_beats: u32,
+    /// The phase check moves the beats when the on-beat log ratio is below minus this.
+    pub phase_margin: f64,
     /// Beats over which the bar accents fade to 1/e.
     pub meter_memory_beats: f64,
     /// Triple meter needs this many times the accent contrast of quadruple meter.
@@ -123,6 +143,10 @@ impl Default for LiveParams {
             prior_octaves: 1.0,
             tempo_memory_seconds: 4.0,
             tempo_hysteresis: 1.1,
+            salience_floor: 0.3,
+            tempo_taper_seconds: 8.0,
+            level_seconds: 8.0,
+            level_margin: 1.1,
             tempo_update_seconds: 0.1,
             lock_seconds: 2.0,
             score_memory: 0.9,
@@ -132,6 +156,9 @@ impl Default for LiveParams {
             silence_lufs: -60.0,
             silence_seconds: 1.0,
             level_step_lu: 3.0,
+            phase_memory_beats: 32.0,
+            phase_min_beats: 8,
+            phase_margin: 0.1,
             meter_memory_beats: 16.0,
             triple_meter_bias: 1.3,
         }
@@ -186,6 +213,7 @@ pub struct LiveTracker {
     score: CumulativeScore,
     loudness: Loudness,
     meter: Meter,
+    phase: PhaseCheck,
     /// Frames of sound since the start or the last silence, and consecutive quiet frames.
     heard: u64,
     quiet: u64,
@@ -220,6 +248,10 @@ impl LiveTracker {
             prior_octaves: params.prior_octaves,
             memory_seconds: params.tempo_memory_seconds,
             hysteresis: params.tempo_hysteresis,
+            salience_floor: params.salience_floor,
+            taper_frames: params.tempo_taper_seconds * fps,
+            level_frames: frames(params.level_seconds) as usize,
+            level_margin: params.level_margin,
         });
         Self {
             sample_rate,
@@ -235,6 +267,7 @@ impl LiveTracker {
             score: CumulativeScore::new(params.score_memory, params.tightness),
             loudness: Loudness::new(frames(0.4) as usize, frames(0.1) as usize),
             meter: Meter::new(params.meter_memory_beats, params.triple_meter_bias),
+            phase: PhaseCheck::new(params.phase_memory_beats, params.phase_min_beats, params.phase_margin),
             heard: 0,
             quiet: 0,
             locked: false,
@@ -308,7 +341,7 @@ impl LiveTracker {
         let n = self.score.frames();
         let onset = self.novelty.next(frame.flux);
         self.tempo.push(onset);
-        if n % self.update_frames == 0
+        if n.is_multiple_of(self.update_frames)
             && let Some(period) = self.tempo.update()
         {
             self.score.set_period(period);
@@ -316,6 +349,13 @@ impl LiveTracker {
         self.score.push(onset);
         self.loudness.push(frame.k_power);
         self.meter.push_frame(n, frame.low);
+        self.phase.push_frame(n, frame.flux, frame.low, frame.bright);
+        if self.phase.take_verdict()
+            && let (Some(anchor), Some(period)) = (self.anchor.as_mut(), self.tempo.period())
+        {
+            // On the off-beat: the next beat is expected half a period later than it was.
+            anchor.frame += (0.5 * period).round() as u64;
+        }
 
         if self.loudness.momentary() > self.params.silence_lufs {
             self.heard += 1;
@@ -387,6 +427,7 @@ impl LiveTracker {
             self.recent.pop_front();
         }
         self.meter.add_beat(frame, index);
+        self.phase.add_beat(frame, period);
         let (bar_position, beats_per_bar) = self.meter.position(index);
         Some(LiveBeat {
             time,

@@ -19,6 +19,9 @@ pub(super) struct OnsetFrame {
     pub flux: f32,
     /// The same flux over the bands below `LiveParams::low_hz`.
     pub low: f32,
+    /// The flux with each band's rise weighted by the bins it spans (as a linear-frequency flux
+    /// weighs it): the noise of snares and cymbals dominates it.
+    pub bright: f32,
     /// Mean square of the K-weighted signal in the frame (BS.1770 weighting).
     pub k_power: f32,
 }
@@ -132,11 +135,14 @@ impl OnsetStream {
             let power: f32 = self.buffer[start..end].iter().map(|z| z.re).sum();
             *value = power.sqrt().ln_1p();
         }
-        let (mut flux, mut low) = (0f32, 0f32);
+        let (mut flux, mut low, mut bright) = (0f32, 0f32, 0f32);
         if self.frames >= lag {
-            for (b, (now, then)) in spectrum.iter().zip(&self.history[before]).enumerate() {
+            for (b, ((now, then), &(start, end))) in
+                spectrum.iter().zip(&self.history[before]).zip(&self.bands).enumerate()
+            {
                 let rise = (now - then).max(0.0);
                 flux += rise;
+                bright += rise * (end - start) as f32;
                 if b < self.low_bands {
                     low += rise;
                 }
@@ -144,7 +150,7 @@ impl OnsetStream {
         }
         self.history[slot] = spectrum;
         self.frames += 1;
-        OnsetFrame { flux, low, k_power }
+        OnsetFrame { flux, low, bright, k_power }
     }
 }
 

@@ -8,6 +8,9 @@
 const COMB_WEIGHTS: [f64; 4] = [1.0, 0.5, 0.25, 0.5];
 /// Weight of the autocorrelation at half the period (the beat's subdivision).
 const HALF_WEIGHT: f64 = 0.5;
+/// The metrical levels the level check weighs against the comb's period.
+const LEVELS: [f64; 3] = [1.0, 2.0 / 3.0, 1.5];
+
 /// The tempo estimate of the stream so far.
 pub(super) struct TempoTracker {
     /// The last `history.len() / 2` onset values, twice, so the newest window is contiguous.
@@ -20,9 +23,19 @@ pub(super) struct TempoTracker {
     shortest: usize,
     prior: Vec<f64>,
     scores: Vec<f64>,
+    /// The song's tempo salience so far: the sum of every update's scores, each normalised to 1.
+    salience: Vec<f64>,
+    /// Weight of the salience in the empirical prior: `1 - floor + floor * salience` … see `update`.
+    salience_floor: f64,
+    /// See [`TempoSetup::taper_frames`].
+    taper: f64,
     /// A candidate must beat the current period's peak by this factor to replace it.
     hysteresis: f64,
     current: Option<usize>,
+    /// The level (a ratio of the comb's period) the level check chose.
+    level: f64,
+    /// An alternative level needs this many times the current level's beat-grid onset rate.
+    level_margin: f64,
     period: Option<f64>,
 }
 
@@ -42,6 +55,14 @@ pub(super) struct TempoSetup {
     pub memory_seconds: f64,
     /// See [`TempoTracker::hysteresis`].
     pub hysteresis: f64,
+    /// The least weight the empirical prior gives a tempo the song has not shown yet.
+    pub salience_floor: f64,
+    /// Lag (frames) at which a windowed autocorrelation's taper would reach 0.
+    pub taper_frames: f64,
+    /// Frames of onset history the level check folds.
+    pub level_frames: usize,
+    /// See [`TempoTracker::level_margin`].
+    pub level_margin: f64,
 }
 
 impl TempoTracker {
@@ -57,15 +78,20 @@ impl TempoTracker {
             .collect();
         let lags = COMB_WEIGHTS.len() * longest + 1;
         Self {
-            history: vec![0.0; 2 * lags],
+            history: vec![0.0; 2 * lags.max(setup.level_frames)],
             pos: 0,
             acf: vec![0.0; lags],
             decay: (-1.0 / (setup.memory_seconds * fps).max(1.0)).exp() as f32,
             scores: vec![0.0; prior.len()],
+            salience: vec![0.0; prior.len()],
+            salience_floor: setup.salience_floor,
+            taper: setup.taper_frames.max(1.0),
             shortest,
             prior,
             hysteresis: setup.hysteresis,
             current: None,
+            level: 1.0,
+            level_margin: setup.level_margin,
             period: None,
         }
     }
@@ -73,11 +99,12 @@ impl TempoTracker {
     /// Adds the next onset value to the autocorrelation.
     pub fn push(&mut self, onset: f32) {
         let lags = self.acf.len();
+        let kept = self.history.len() / 2;
         self.history[self.pos] = onset;
-        self.history[self.pos + lags] = onset;
-        self.pos = (self.pos + 1) % lags;
+        self.history[self.pos + kept] = onset;
+        self.pos = (self.pos + 1) % kept;
         // The newest `lags` values, oldest first: lag `l` pairs the newest with `recent[lags - 1 - l]`.
-        let recent = &self.history[self.pos..self.pos + lags];
+        let recent = &self.history[self.pos + kept - lags..self.pos + kept];
         let decay = self.decay;
         for (a, &past) in self.acf.iter_mut().zip(recent.iter().rev()) {
             *a = decay * *a + onset * past;
@@ -94,13 +121,26 @@ impl TempoTracker {
         if energy <= 0.0 {
             return self.period;
         }
-        let acf = |lag: usize| f64::from(self.acf[lag]) / energy;
+        // As in a windowed autocorrelation, a lag counts less the fewer products it sums.
+        let taper = self.taper;
+        let acf = |lag: usize| f64::from(self.acf[lag]) / energy * (1.0 - lag as f64 / taper).max(0.0);
         for (k, (score, &prior)) in self.scores.iter_mut().zip(&self.prior).enumerate() {
             let lag = self.shortest + k;
             let comb: f64 = COMB_WEIGHTS.iter().enumerate().map(|(m, w)| w * acf((m + 1) * lag)).sum();
             // The half period at a fractional lag for odd periods.
             let half = 0.5 * (acf(lag / 2) + acf(lag.div_ceil(2)));
             *score = (comb + HALF_WEIGHT * half) * prior;
+        }
+        // The empirical prior: tempi the song has dwelt on so far weigh more, so a section whose
+        // dotted or half-time pulse is locally as periodic as the beat does not take over.
+        let top = self.scores.iter().copied().fold(0.0, f64::max);
+        if top > 0.0 {
+            self.salience.iter_mut().zip(&self.scores).for_each(|(s, v)| *s += v / top);
+        }
+        let most = self.salience.iter().copied().fold(0.0, f64::max);
+        if most > 0.0 {
+            let floor = self.salience_floor;
+            self.scores.iter_mut().zip(&self.salience).for_each(|(v, s)| *v *= floor + (1.0 - floor) * s / most);
         }
         let best = argmax(&self.scores);
         let chosen = match self.current {
@@ -111,8 +151,37 @@ impl TempoTracker {
             }
         };
         self.current = Some(chosen);
-        self.period = Some(self.refined(chosen));
+        let base = self.refined(chosen);
+        self.period = Some(base * self.check_level(base));
         self.period
+    }
+
+    /// The duple/triple level check of the offline tracker, made causal: of the comb's period
+    /// and 2/3 and 3/2 of it, the one whose beat grid lands on the most onset strength per
+    /// second in the recent history wins; the level in use gives way only to one with
+    /// `level_margin` times its rate (octaves are left to the comb and the prior: the faster
+    /// grid always lands on more in total).
+    fn check_level(&mut self, base: f64) -> f64 {
+        let kept = self.history.len() / 2;
+        let recent = &self.history[self.pos..self.pos + kept];
+        let (shortest, longest) = (self.shortest as f64, (self.shortest + self.prior.len() - 1) as f64);
+        let rate = |ratio: f64| {
+            let period = base * ratio;
+            if !(shortest..=longest).contains(&period) {
+                return 0.0;
+            }
+            grid_rate(recent, period)
+        };
+        let current = if LEVELS.contains(&self.level) { self.level } else { 1.0 };
+        let mut best = (current, rate(current));
+        for level in LEVELS {
+            let r = rate(level);
+            if level != current && r > self.level_margin * best.1.max(rate(current)) {
+                best = (level, r);
+            }
+        }
+        self.level = best.0;
+        self.level
     }
 
     /// The current beat period, frames, once one was estimated.
@@ -130,6 +199,25 @@ impl TempoTracker {
         let denom = a - 2.0 * b + c;
         lag + if denom.abs() < 1e-12 { 0.0 } else { (0.5 * (a - c) / denom).clamp(-0.5, 0.5) }
     }
+}
+
+/// The onset strength per frame that the best-placed grid of `period` frames lands on in
+/// `recent` (oldest first): the mean over its beats of the strongest value within a frame of
+/// each, over the period.
+fn grid_rate(recent: &[f32], period: f64) -> f64 {
+    let newest = recent.len() - 1;
+    let beats = ((recent.len() - 2) as f64 / period).floor() as usize;
+    if beats == 0 {
+        return 0.0;
+    }
+    let near = |x: f64| {
+        let i = (newest as f64 - x).round() as usize;
+        recent[i.saturating_sub(1)..=(i + 1).min(newest)].iter().copied().fold(0f32, f32::max)
+    };
+    let best = (0..period.ceil() as usize)
+        .map(|phase| (0..beats).map(|k| f64::from(near(phase as f64 + k as f64 * period))).sum::<f64>())
+        .fold(0.0, f64::max);
+    best / beats as f64 / period
 }
 
 fn argmax(values: &[f64]) -> usize {
@@ -170,6 +258,10 @@ mod tests {
             prior_octaves: 1.0,
             memory_seconds: 3.0,
             hysteresis: 1.1,
+            salience_floor: 0.3,
+            taper_frames: 1200.0,
+            level_frames: 800,
+            level_margin: 1.1,
         }
     }
 
