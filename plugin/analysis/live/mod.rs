@@ -125,22 +125,25 @@ pub struct LiveParams {
 }
 
 impl Default for LiveParams {
+    /// The front end, the tempo prior, the meter bias and the level step are the offline
+    /// default algorithm's ([`AutoParams`](crate::analysis::auto::AutoParams)).
     fn default() -> Self {
+        let offline = crate::analysis::auto::AutoParams::default();
         Self {
-            frame_rate: 100.0,
-            window_seconds: 0.046,
-            min_hz: 30.0,
-            max_hz: 16_000.0,
-            bands_per_octave: 6.0,
-            low_hz: 100.0,
-            flux_lag: 2,
+            frame_rate: offline.frame_rate,
+            window_seconds: offline.window_seconds,
+            min_hz: offline.min_hz,
+            max_hz: offline.max_hz,
+            bands_per_octave: offline.bands_per_octave,
+            low_hz: offline.phase_bass_hz,
+            flux_lag: offline.flux_lag,
             mean_seconds: 1.0,
             rms_seconds: 4.0,
             onset_floor: 0.05,
             min_bpm: 60.0,
             max_bpm: 200.0,
-            prior_bpm: 120.0,
-            prior_octaves: 1.0,
+            prior_bpm: offline.prior_bpm,
+            prior_octaves: offline.prior_octaves,
             tempo_memory_seconds: 4.0,
             tempo_hysteresis: 1.1,
             salience_floor: 0.3,
@@ -155,12 +158,12 @@ impl Default for LiveParams {
             lead_seconds: 0.08,
             silence_lufs: -60.0,
             silence_seconds: 1.0,
-            level_step_lu: 3.0,
+            level_step_lu: offline.level_step_lu,
             phase_memory_beats: 32.0,
             phase_min_beats: 8,
             phase_margin: 0.1,
             meter_memory_beats: 16.0,
-            triple_meter_bias: 1.3,
+            triple_meter_bias: f64::from(offline.triple_meter_bias),
         }
     }
 }
