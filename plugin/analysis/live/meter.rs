@@ -67,7 +67,9 @@ impl Meter {
         let (t, q) = (contrast(&self.triple), contrast(&self.quadruple));
         let accents: &[f64] = if t > self.triple_bias * q { &self.triple } else { &self.quadruple };
         let size = accents.len() as u64;
-        let downbeat = (0..accents.len()).max_by(|&a, &b| accents[a].total_cmp(&accents[b])).unwrap_or(0) as u64;
+        // The strongest position, the first of equals (so with no accents yet beat 0 is a downbeat).
+        let downbeat =
+            (0..accents.len()).max_by(|&a, &b| accents[a].total_cmp(&accents[b]).then(b.cmp(&a))).unwrap_or(0) as u64;
         (((index + size - downbeat) % size) as u8, size as u8)
     }
 }
