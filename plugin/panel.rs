@@ -50,7 +50,7 @@ fn draw_panel(
             let dancer_count = followers().count();
             ui.label(format!("{dancer_count} dancers"));
             for (entity, _, choreography) in followers().take(STRIPS) {
-                dancer_strip(ui, entity, choreography, clock.seconds());
+                dancer_strip(ui, entity, choreography, clock.grid_seconds());
             }
             if dancer_count > STRIPS {
                 ui.label(format!("… and {} more", dancer_count - STRIPS));

@@ -45,7 +45,7 @@ pub(crate) fn advance_dancers(
             stand(&mut controls);
             continue;
         };
-        let (time, previous) = (clock.seconds(), clock.previous_seconds());
+        let (time, previous) = (clock.grid_seconds(), clock.previous_grid_seconds());
         let choreography = &mut *choreography;
         take_pending_at_boundary(choreography, time);
         let Some(timeline) = choreography.timeline.clone() else {

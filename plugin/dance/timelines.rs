@@ -18,7 +18,7 @@ use crate::choreo::generate::{GenerateOptions, Relation, generate};
 use crate::choreo::groove::SceneMotion;
 use crate::choreo::{CompileSettings, GrooveSettings, Timeline, compile, compile_groove, idle_warnings};
 use crate::script::{DancePlan, GroovePlan, TroupePlan};
-use crate::song::{BeatSource, SongPlayer, SongSpawnOrder};
+use crate::song::{LiveBeats, SongPlayer, SongSpawnOrder};
 
 /// What a timeline was compiled from.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -134,14 +134,13 @@ pub(crate) fn assign_timelines(
     grooves: Res<Assets<GrooveScript>>,
     beat_maps: Res<Assets<BeatMap>>,
     order: Res<SongSpawnOrder>,
-    songs: Query<(Entity, &SongPlayer)>,
+    songs: Query<(&SongPlayer, Option<&LiveBeats>)>,
     mut dancers: Query<(Entity, &Dancer, &mut Choreography, Option<&DanceProps>)>,
 ) {
     let first_song = order.first();
     for (entity, dancer, mut choreography, props) in &mut dancers {
         let song = dancer.followed_song(first_song).and_then(|song| songs.get(song).ok());
-        let Some((_, player)) = song else { continue };
-        let BeatSource::Map(grid) = &player.beats else { continue };
+        let Some(grid) = song.and_then(|(player, live)| player.dance_grid(live)) else { continue };
         let Some(beat_map) = beat_maps.get(grid) else { continue };
         let (script, source) = match &dancer.script {
             DanceSource::Troupe { troupe, character } => {

@@ -10,6 +10,8 @@ mod followed_sound;
 #[cfg(feature = "bevy_kira_audio")]
 mod kira_audio_instance;
 mod kira_sound;
+mod live_beats;
+mod live_tap;
 mod manual_time;
 mod output;
 mod player;
@@ -24,6 +26,8 @@ pub use followed_sound::{FollowedSound, SoundReading};
 #[cfg(feature = "bevy_kira_audio")]
 pub use kira_audio_instance::KiraAudioInstance;
 pub use kira_sound::SongSound;
+pub use live_beats::LiveBeats;
+pub use live_tap::{LiveTap, LiveTapHandle};
 pub use manual_time::ManualSongTime;
 pub use output::{AudioOutput, AudioOutputMode, SILENT_BUFFER_FRAMES, SILENT_SAMPLE_RATE};
 pub use player::{BeatSource, PlayedBy, SongClock, SongFinished, SongPlayback, SongPlayer, SongSpawnOrder, SongState};

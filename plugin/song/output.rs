@@ -8,7 +8,10 @@ use bevy::prelude::*;
 use kira::PlaySoundError;
 use kira::backend::mock::{MockBackend, MockBackendSettings};
 use kira::sound::static_sound::{StaticSoundData, StaticSoundHandle};
+use kira::track::TrackBuilder;
 use kira::{AudioManager, AudioManagerSettings};
+
+use super::{LiveBeats, LiveTap};
 
 /// Sample rate of the silent backend.
 pub const SILENT_SAMPLE_RATE: u32 = 48_000;
@@ -69,19 +72,39 @@ impl AudioOutput {
         matches!(self.manager, Some(ref manager) if !matches!(manager, Manager::Silent { .. }))
     }
 
-    /// Starts playing `sound`, opening the output first if this is the first song.
-    pub fn play(&mut self, sound: StaticSoundData) -> Result<StaticSoundHandle, PlaySoundError<()>> {
+    /// Starts playing `sound`, opening the output first if this is the first song. With
+    /// `tapped`, it plays on a track of its own whose audio reaches a [`LiveBeats`] tracker,
+    /// returned with it.
+    pub fn play(
+        &mut self,
+        sound: StaticSoundData,
+        tapped: bool,
+    ) -> Result<(StaticSoundHandle, Option<LiveBeats>), PlaySoundError<()>> {
         let mode = self.mode;
-        let handle = match self.manager.get_or_insert_with(|| Manager::open(mode)) {
-            #[cfg(feature = "audio-output")]
-            Manager::Device(manager) => manager.play(sound),
-            Manager::Silent { manager, .. } => manager.play(sound),
+        let manager = self.manager.get_or_insert_with(|| Manager::open(mode));
+        let (handle, live) = if tapped {
+            let mut builder = TrackBuilder::new();
+            let tap = builder.add_effect(LiveTap);
+            let mut track = match manager {
+                #[cfg(feature = "audio-output")]
+                Manager::Device(manager) => manager.add_sub_track(builder),
+                Manager::Silent { manager, .. } => manager.add_sub_track(builder),
+            }
+            .map_err(|_| PlaySoundError::SoundLimitReached)?;
+            let handle = track.play(sound)?;
+            (handle, Some(LiveBeats::tapping(tap).keeping(track)))
+        } else {
+            let handle = match manager {
+                #[cfg(feature = "audio-output")]
+                Manager::Device(manager) => manager.play(sound),
+                Manager::Silent { manager, .. } => manager.play(sound),
+            };
+            (handle?, None)
         };
-        let handle = handle?;
         // The silent backend only learns of new sounds at its next callback; publish now
         // so the first frame reads a valid position.
         self.render(0.0);
-        Ok(handle)
+        Ok((handle, live))
     }
 
     /// Advances a silent output by `seconds` of real time (called every frame by the plugin).

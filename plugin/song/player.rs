@@ -61,6 +61,16 @@ impl SongPlayer {
         self.beats = beats;
         self
     }
+
+    /// The beat map its dances are compiled on, once known: its map, or a live song's steady
+    /// grid.
+    pub(crate) fn dance_grid<'a>(&'a self, live: Option<&'a super::LiveBeats>) -> Option<&'a Handle<BeatMap>> {
+        match &self.beats {
+            BeatSource::Map(map) => Some(map),
+            BeatSource::Live => live?.grid.as_ref(),
+            _ => None,
+        }
+    }
 }
 
 /// Who plays a [`SongPlayer`]'s music, and so what its clock follows.
@@ -104,6 +114,10 @@ pub enum BeatSource {
         /// Beats in a bar (4 for 4/4).
         beats_per_bar: u8,
     },
+    /// Tracked live from the song's audio as it plays (`analysis::live`), for music no file
+    /// describes: the plugin taps the songs it plays itself; a song the game plays needs a
+    /// [`LiveBeats`](super::LiveBeats) on its entity, fed from the game's audio.
+    Live,
 }
 
 /// Seconds a pause or resume request takes to reach the audio thread, at the most.
@@ -187,6 +201,9 @@ pub struct SongClock {
     pub(crate) prepared: bool,
     pub(crate) seconds: f64,
     pub(crate) previous_seconds: f64,
+    /// Time on the song's beat map, now and at the previous frame.
+    pub(crate) grid_seconds: f64,
+    pub(crate) previous_grid_seconds: f64,
     pub(crate) jumped: bool,
     pub(crate) beats: Option<f64>,
     pub(crate) state: SongState,
@@ -230,6 +247,18 @@ impl SongClock {
     /// Song time in beats (fractional), when the song has a beat grid.
     pub fn beats(&self) -> Option<f64> {
         self.beats
+    }
+
+    /// Time on the song's beat map, seconds: where the dancers are in their dances. The song
+    /// time itself, except with [`BeatSource::Live`], whose dances are compiled on a steady
+    /// grid whose beats are mapped onto the beats heard (it holds until the first is heard).
+    pub fn grid_seconds(&self) -> f64 {
+        self.grid_seconds
+    }
+
+    /// [`grid_seconds`](Self::grid_seconds) at the previous frame.
+    pub fn previous_grid_seconds(&self) -> f64 {
+        self.previous_grid_seconds
     }
 
     /// Where the song is in its life: loading, playing, paused or finished.

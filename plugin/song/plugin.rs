@@ -2,7 +2,7 @@
 
 use bevy::prelude::*;
 
-use super::systems::{advance_silent_output, follow_sounds, prepare_songs};
+use super::systems::{advance_silent_output, follow_live_beats, follow_sounds, prepare_songs};
 use super::{
     AudioOutput, AudioOutputMode, BeatMapLoader, BeatMapOrigin, BeatMapReady, BeatSource, ManualSongTime, PlayedBy,
     Song, SongClock, SongFinished, SongLoader, SongPlayback, SongPlayer, SongSound, SongSpawnOrder, SongState,
@@ -52,6 +52,7 @@ impl Plugin for SongPlugin {
                     start_beat_map_tasks,
                     finish_beat_map_tasks,
                     (follow_sounds::<SongSound>, follow_sounds::<ManualSongTime>),
+                    follow_live_beats,
                 )
                     .chain()
                     .in_set(MusicDanceSystems::Clock),
@@ -61,6 +62,7 @@ impl Plugin for SongPlugin {
             PreUpdate,
             (follow_sounds::<bevy::audio::AudioSink>, follow_sounds::<bevy::audio::SpatialAudioSink>)
                 .after(finish_beat_map_tasks)
+                .before(follow_live_beats)
                 .in_set(MusicDanceSystems::Clock),
         );
         #[cfg(feature = "bevy_kira_audio")]
@@ -68,6 +70,7 @@ impl Plugin for SongPlugin {
             PreUpdate,
             super::kira_audio_instance::follow_kira_audio_instances
                 .after(finish_beat_map_tasks)
+                .before(follow_live_beats)
                 .in_set(MusicDanceSystems::Clock),
         );
     }

@@ -4,9 +4,10 @@
 use bevy::ecs::component::Mutable;
 use bevy::prelude::*;
 
+use super::live_beats::{LIVE_GRID_BEATS_PER_BAR, LIVE_GRID_BPM};
 use super::{
-    AudioOutput, BeatSource, FollowedSound, PlayedBy, Song, SongClock, SongFinished, SongPlayback, SongPlayer,
-    SongSound, SongState,
+    AudioOutput, BeatSource, FollowedSound, LiveBeats, PlayedBy, Song, SongClock, SongFinished, SongPlayback,
+    SongPlayer, SongSound, SongState,
 };
 use crate::MusicDanceSettings;
 use crate::analysis::BeatMap;
@@ -73,9 +74,14 @@ pub(crate) fn prepare_songs(
             announce(&mut finished, &mut commands, SongFinished { song: entity });
             continue;
         };
-        match output.play(song.sound.clone()) {
-            Ok(handle) => {
-                commands.entity(entity).insert(SongSound::from(handle));
+        let live = matches!(player.beats, BeatSource::Live);
+        match output.play(song.sound.clone(), live) {
+            Ok((handle, tap)) => {
+                let mut song = commands.entity(entity);
+                song.insert(SongSound::from(handle));
+                if let Some(tap) = tap {
+                    song.insert(tap);
+                }
             }
             Err(error) => {
                 error!("cannot play song: {error}");
@@ -142,10 +148,15 @@ pub(crate) fn follow_sound(
     clock.previous_seconds = clock.seconds;
     clock.seconds = estimate - frame.latency;
     clock.jumped = clock.estimator.jumped();
-    clock.beats = match &player.beats {
-        BeatSource::Map(handle) => frame.beat_maps.get(handle).map(|map| map.beat_at(clock.seconds)),
-        BeatSource::None | BeatSource::Auto | BeatSource::Tempo { .. } => None,
-    };
+    clock.previous_grid_seconds = clock.grid_seconds;
+    // A live song's beats and grid time come from its tracker, next.
+    if !matches!(player.beats, BeatSource::Live) {
+        clock.grid_seconds = clock.seconds;
+        clock.beats = match &player.beats {
+            BeatSource::Map(handle) => frame.beat_maps.get(handle).map(|map| map.beat_at(clock.seconds)),
+            _ => None,
+        };
+    }
     let state = if reading.finished {
         SongState::Finished
     } else if playback.is_paused() || !reading.playing {
@@ -156,4 +167,29 @@ pub(crate) fn follow_sound(
     let newly_finished = state == SongState::Finished && clock.state != SongState::Finished;
     clock.state = state;
     newly_finished
+}
+
+/// Hands each live song's new audio to its tracker and sets its clock's beats and grid time
+/// from what the tracker heard.
+pub(crate) fn follow_live_beats(
+    mut beat_maps: ResMut<Assets<BeatMap>>,
+    mut songs: Query<(&SongPlayer, &mut SongClock, &mut LiveBeats)>,
+) {
+    for (player, mut clock, mut live) in &mut songs {
+        if !matches!(player.beats, BeatSource::Live) {
+            continue;
+        }
+        if live.grid.is_none() {
+            let grid = BeatMap::constant_tempo(LIVE_GRID_BPM, UNFILED_GRID_SECONDS, 0.0, LIVE_GRID_BEATS_PER_BAR);
+            live.grid = Some(beat_maps.add(grid));
+        }
+        if !clock.is_playing() && !clock.jumped {
+            continue;
+        }
+        let beats = live.listen(clock.seconds, clock.jumped);
+        clock.beats = beats.map(|beats| beats.max(0.0));
+        if let Some(beats) = clock.beats {
+            clock.grid_seconds = beats * 60.0 / LIVE_GRID_BPM;
+        }
+    }
 }

@@ -6,6 +6,7 @@ mod auto_beats;
 mod clock;
 mod dancers;
 mod hot_reload;
+mod live;
 mod named_character;
 mod reflection;
 mod script_warnings;

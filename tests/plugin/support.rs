@@ -85,9 +85,10 @@ pub fn song_clock(app: &App, song: Entity) -> SongClock {
     app.world().get::<SongClock>(song).unwrap().clone()
 }
 
-/// Each dancer's controls equal its timeline sampled at the song time (±1e-5).
+/// Each dancer's controls equal its timeline sampled at the song's time on its beat map
+/// (the song time, except for live beats) (±1e-5).
 pub fn assert_controls_match_timeline(app: &App, song: Entity, dancers: &[Entity]) {
-    let t = song_clock(app, song).seconds();
+    let t = song_clock(app, song).grid_seconds();
     for &dancer in dancers {
         let timeline = app.world().get::<Choreography>(dancer).unwrap().timeline().unwrap().clone();
         let expected = timeline.sample(t);
