@@ -185,8 +185,8 @@ pub mod prelude {
     #[cfg(feature = "bevy_kira_audio")]
     pub use crate::song::KiraAudioInstance;
     pub use crate::song::{
-        AudioOutputMode, BeatMapReady, BeatSource, ManualSongTime, PlayedBy, Song, SongClock, SongFinished,
-        SongPlayback, SongPlayer, SongSound, SongState,
+        AudioOutputMode, BeatMapReady, BeatSource, LiveBeats, LiveTap, ManualSongTime, PlayedBy, Song, SongClock,
+        SongFinished, SongPlayback, SongPlayer, SongSound, SongState,
     };
     pub use crate::{MusicDancePlugin, MusicDanceSettings, MusicDanceSystems};
 }
