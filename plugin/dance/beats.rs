@@ -13,13 +13,8 @@ use crate::song::{BeatSource, LiveBeats, SongClock, SongPlayer};
 pub struct ReportedLevel(pub u8);
 
 /// What announcing a song's beats reads (and a live song's tracker, whose played beats it takes).
-type AnnouncingSong = (
-    Entity,
-    &'static SongPlayer,
-    &'static SongClock,
-    Option<&'static ReportedLevel>,
-    Option<&'static mut LiveBeats>,
-);
+type AnnouncingSong =
+    (Entity, &'static SongPlayer, &'static SongClock, Option<&'static ReportedLevel>, Option<&'static mut LiveBeats>);
 
 /// Announces a [`SongBeat`] for every beat the song played since the last frame (however
 /// long the frame; none for the beats a seek skips), a [`SectionStarted`] on the first beat of
