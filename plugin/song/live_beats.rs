@@ -88,7 +88,11 @@ impl LiveBeats {
     /// plugin hands them to it at the start of the next frame. A change of sample rate starts
     /// the tracking afresh.
     pub fn push(&mut self, samples: &[f32], sample_rate: u32) {
-        self.take(samples, sample_rate);
+        if sample_rate != self.rate {
+            self.restart();
+            self.rate = sample_rate;
+        }
+        self.pending.extend_from_slice(samples);
     }
 
     /// The tempo the tracker hears, BPM, once it has locked on.
@@ -105,14 +109,6 @@ impl LiveBeats {
     /// little before it falls (see `docs/music-sources.md`).
     pub fn upcoming(&self) -> impl Iterator<Item = &LiveBeat> {
         self.upcoming.iter()
-    }
-
-    fn take(&mut self, samples: &[f32], sample_rate: u32) {
-        if sample_rate != self.rate {
-            self.restart();
-            self.rate = sample_rate;
-        }
-        self.pending.extend_from_slice(samples);
     }
 
     /// Forgets what was heard (the song jumped: what comes next does not follow on).
