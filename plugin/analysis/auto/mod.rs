@@ -293,7 +293,7 @@ fn normalised_novelty(onset: &[f32], fps: f64) -> Option<Vec<f32>> {
 
 /// Gaussian smoothing with standard deviation `sigma` frames (unnormalised kernel
 /// peak 1, as in Ellis 2007, so the onset scale the tightness refers to is kept).
-fn smooth(x: &[f32], sigma: f64) -> Vec<f32> {
+pub(crate) fn smooth(x: &[f32], sigma: f64) -> Vec<f32> {
     let sigma = sigma.max(0.5);
     let radius = (3.0 * sigma).ceil() as usize;
     let kernel: Vec<f32> = (0..=2 * radius)

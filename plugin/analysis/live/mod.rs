@@ -9,11 +9,11 @@
 //! 2. **Tempo** (`tempo`): a leaky autocorrelation of that curve (every lag forgets with the same
 //!    time constant), scored with the offline tempogram's comb and log-Gaussian prior; the
 //!    period follows its own peak and jumps to another only when that one is clearly better.
-//! 3. **Beat phase** (`score`): the causal cumulative score of Ellis's dynamic programming in
-//!    BTrack's multiplicative form (Stark, Davies & Plumbley 2009). Half a beat after each beat
-//!    the score is extrapolated past the newest frame, weighted by a Gaussian around one period
-//!    after the last beat, and its peak is the next beat; it is re-predicted every frame until
-//!    it is within the lead time, then announced. Announced beats are final.
+//! 3. **Beat phase** (`grid`): every half second the last seconds of that curve are tracked
+//!    again with the offline dynamic programming (Ellis 2007) at the current period; the best
+//!    chain's last beat and the period give the grid the next beats are predicted on. A window
+//!    nearer the announced beats' off-beat than their beat replaces them only when it scores
+//!    clearly more. Each beat is announced once it is within the lead time, and is final.
 //! 4. **Bar and level** (`meter`, `loudness`): the low band's accents at the passed beats give
 //!    the meter and the downbeat; the momentary loudness against the song's loudness so far
 //!    gives the level 1..=5.
@@ -24,6 +24,7 @@
 
 // The offline front end's K-weighting, compiled once more here: `auto::kweight` is private to
 // `auto`, and a second copy of the filter design would drift from the first.
+mod grid;
 #[allow(clippy::duplicate_mod, reason = "shares auto/kweight.rs instead of copying it")]
 #[path = "../auto/kweight.rs"]
 mod kweight;
@@ -32,19 +33,18 @@ mod meter;
 mod novelty;
 mod onset;
 mod phase;
-mod score;
 mod tempo;
 #[cfg(test)]
 mod tests;
 
 use std::collections::VecDeque;
 
+use grid::WindowGrid;
 use loudness::Loudness;
 use meter::Meter;
 use novelty::Novelty;
 use onset::OnsetStream;
 use phase::PhaseCheck;
-use score::CumulativeScore;
 use tempo::{TempoSetup, TempoTracker};
 
 /// How many announced beats [`LiveTracker::beat_at`] interpolates between.
@@ -98,12 +98,17 @@ pub struct LiveParams {
     pub tempo_update_seconds: f64,
     /// Seconds of sound before the first beat is announced (and again after a silence).
     pub lock_seconds: f64,
-    /// Share of the previous beat's score in the cumulative score (BTrack's α).
-    pub score_memory: f32,
-    /// How strictly beat intervals keep to the period (BTrack's tightness).
-    pub tightness: f64,
-    /// Standard deviation of the next beat around one period after the last, in periods.
-    pub expectation_width: f64,
+    /// Seconds of onset history the beat tracker re-tracks (the window).
+    pub retrack_seconds: f64,
+    /// Seconds between re-trackings of the window.
+    pub retrack_hop_seconds: f64,
+    /// How strictly beat intervals keep to the period (the offline tracker's tightness).
+    pub tightness: f32,
+    /// A window's phase within this share of a period of the announced beats' agrees with them.
+    pub phase_tolerance: f64,
+    /// A window's phase near the announced beats' off-beat (a third of a period or more away)
+    /// must score this many times the announced phase's beat chain to replace it.
+    pub phase_jump_margin: f32,
     /// A beat is announced when it is predicted within this many seconds.
     pub lead_seconds: f64,
     /// Momentary loudness below which the stream is silent, LUFS.
@@ -152,9 +157,11 @@ impl Default for LiveParams {
             level_margin: 1.1,
             tempo_update_seconds: 0.1,
             lock_seconds: 2.0,
-            score_memory: 0.9,
-            tightness: 5.0,
-            expectation_width: 0.25,
+            retrack_seconds: 8.0,
+            retrack_hop_seconds: 0.5,
+            tightness: offline.tightness,
+            phase_tolerance: 0.1,
+            phase_jump_margin: 1.5,
             lead_seconds: 0.08,
             silence_lufs: -60.0,
             silence_seconds: 1.0,
@@ -192,7 +199,7 @@ pub struct LiveBeat {
 /// The last announced beat: where the next prediction starts from.
 #[derive(Clone, Copy, Debug)]
 struct Anchor {
-    frame: u64,
+    frame: f64,
     time: f64,
     index: u64,
 }
@@ -205,15 +212,17 @@ pub struct LiveTracker {
     samples: u64,
     /// Onset frames per second (the sample rate over the whole-sample hop).
     fps: f64,
-    /// Frames from a beat's frame to the stream time its frame is complete.
-    delay_frames: f64,
     update_frames: u64,
+    window_frames: usize,
+    hop_frames: u64,
     lock_frames: u64,
     silence_frames: u64,
     onset: OnsetStream,
     novelty: Novelty,
     tempo: TempoTracker,
-    score: CumulativeScore,
+    grid: WindowGrid,
+    /// Onset frames pushed so far.
+    frames: u64,
     loudness: Loudness,
     meter: Meter,
     phase: PhaseCheck,
@@ -253,6 +262,7 @@ impl LiveTracker {
             hysteresis: params.tempo_hysteresis,
             salience_floor: params.salience_floor,
             taper_frames: params.tempo_taper_seconds * fps,
+            history_frames: frames(params.level_seconds.max(params.retrack_seconds)) as usize,
             level_frames: frames(params.level_seconds) as usize,
             level_margin: params.level_margin,
         });
@@ -260,14 +270,16 @@ impl LiveTracker {
             sample_rate,
             samples: 0,
             fps,
-            delay_frames: onset.delay_seconds(sample_rate) * fps,
             update_frames: frames(params.tempo_update_seconds),
+            window_frames: frames(params.retrack_seconds) as usize,
+            hop_frames: frames(params.retrack_hop_seconds),
             lock_frames: frames(params.lock_seconds),
             silence_frames: frames(params.silence_seconds),
             onset,
             novelty: Novelty::new(frames(params.mean_seconds) as usize, params.rms_seconds * fps, params.onset_floor),
             tempo,
-            score: CumulativeScore::new(params.score_memory, params.tightness),
+            grid: WindowGrid::new(params.tightness, params.phase_tolerance, params.phase_jump_margin),
+            frames: 0,
             loudness: Loudness::new(frames(0.4) as usize, frames(0.1) as usize),
             meter: Meter::new(params.meter_memory_beats, params.triple_meter_bias),
             phase: PhaseCheck::new(params.phase_memory_beats, params.phase_min_beats, params.phase_margin),
@@ -341,15 +353,13 @@ impl LiveTracker {
 
     /// One more onset frame: update every estimate, then announce the next beat if it is due.
     fn on_frame(&mut self, frame: onset::OnsetFrame, announced: &mut Vec<LiveBeat>) {
-        let n = self.score.frames();
+        let n = self.frames;
+        self.frames += 1;
         let onset = self.novelty.next(frame.flux);
         self.tempo.push(onset);
-        if n.is_multiple_of(self.update_frames)
-            && let Some(period) = self.tempo.update()
-        {
-            self.score.set_period(period);
+        if n.is_multiple_of(self.update_frames) {
+            self.tempo.update();
         }
-        self.score.push(onset);
         self.loudness.push(frame.k_power);
         self.meter.push_frame(n, frame.low);
         self.phase.push_frame(n, frame.flux, frame.low, frame.bright);
@@ -357,7 +367,8 @@ impl LiveTracker {
             && let (Some(anchor), Some(period)) = (self.anchor.as_mut(), self.tempo.period())
         {
             // On the off-beat: the next beat is expected half a period later than it was.
-            anchor.frame += (0.5 * period).round() as u64;
+            anchor.frame += 0.5 * period;
+            self.grid.move_half();
         }
 
         if self.loudness.momentary() > self.params.silence_lufs {
@@ -370,7 +381,7 @@ impl LiveTracker {
                 if self.locked {
                     self.locked = false;
                     self.anchor = None;
-                    self.score.clear();
+                    self.grid.clear();
                 }
             }
         }
@@ -380,38 +391,33 @@ impl LiveTracker {
             }
             self.locked = true;
         }
-        if let Some(beat) = self.next_beat(n) {
+        if let Some(period) = self.tempo.period()
+            && (n.is_multiple_of(self.hop_frames) || self.grid.next_at_or_after(0.0).is_none())
+        {
+            // Re-track the window (the frames heard since the last silence, at most).
+            let recent = self.tempo.recent();
+            let heard = (self.heard as usize).min(self.window_frames).min(recent.len());
+            let reference = self.anchor.map(|a| a.frame);
+            if let Some(moved) = self.grid.update(&recent[recent.len() - heard..], n, period, reference) {
+                self.phase.moved(moved);
+            }
+        }
+        if let Some(beat) = self.next_beat() {
             announced.push(beat);
         }
     }
 
     /// The next beat, if it is due for announcement now that frame `n` is in.
-    fn next_beat(&mut self, n: u64) -> Option<LiveBeat> {
-        let period = self.tempo.period()?;
+    fn next_beat(&mut self) -> Option<LiveBeat> {
         let now = self.now();
-        let lead_frames = self.params.lead_seconds * self.fps;
         // The first frame whose time has not passed yet.
-        let earliest = (now * self.fps - 1e-9).ceil().max(0.0) as u64;
-        let (from, to, expected) = match self.anchor {
-            Some(anchor) => {
-                // Predict once half a beat has been heard after the last beat (or in time for the lead).
-                let latest_start = anchor.frame as f64 + period - lead_frames - self.delay_frames - 1.0;
-                let start = (anchor.frame as f64 + 0.5 * period).min(latest_start).max(0.0) as u64;
-                if n < start {
-                    return None;
-                }
-                let from = earliest.max(anchor.frame + (0.5 * period).round() as u64);
-                (from, anchor.frame + (2.0 * period).round() as u64, Some(anchor.frame as f64 + period))
-            }
-            None => (earliest, earliest + period.ceil() as u64, None),
+        let earliest = (now * self.fps - 1e-9).ceil().max(0.0);
+        let from = match self.anchor {
+            Some(anchor) => earliest.max(anchor.frame + 0.5 * self.grid.next_at_or_after(0.0)?.1),
+            None => earliest,
         };
-        let width = self.params.expectation_width * period;
-        let frame = match self.score.predict(from, to, expected, width) {
-            Some(frame) => frame,
-            // Nothing scores (no onsets at all): keep the tempo from the last beat.
-            None => earliest.max(expected?.round() as u64),
-        };
-        let time = frame as f64 / self.fps;
+        let (frame, period) = self.grid.next_at_or_after(from)?;
+        let time = frame / self.fps;
         if time - now > self.params.lead_seconds + 1e-9 {
             return None;
         }
@@ -429,8 +435,8 @@ impl LiveTracker {
         if self.recent.len() > RECENT_BEATS {
             self.recent.pop_front();
         }
-        self.meter.add_beat(frame, index);
-        self.phase.add_beat(frame, period);
+        self.meter.add_beat(frame.round() as u64, index);
+        self.phase.add_beat(frame.round() as u64, period);
         let (bar_position, beats_per_bar) = self.meter.position(index);
         Some(LiveBeat {
             time,

@@ -87,11 +87,6 @@ impl OnsetStream {
         }
     }
 
-    /// Seconds from a frame's centre to the stream time at which it is complete.
-    pub fn delay_seconds(&self, sample_rate: u32) -> f64 {
-        (self.ring.len() / 2) as f64 / f64::from(sample_rate)
-    }
-
     /// Takes samples from `samples` until a frame is complete or they run out: how many it
     /// took, and the frame if one was completed with the last of them.
     pub fn feed(&mut self, samples: &[f32]) -> (usize, Option<OnsetFrame>) {

@@ -85,6 +85,19 @@ impl PhaseCheck {
         }
     }
 
+    /// The beats moved by `fraction` of a period: by about half, the on-beat and between-beat
+    /// evidence trade places; otherwise it starts afresh.
+    pub fn moved(&mut self, fraction: f64) {
+        if (fraction.abs() - 0.5).abs() < 0.15 {
+            for sums in &mut self.sums {
+                std::mem::swap(&mut sums.on, &mut sums.between);
+            }
+        } else {
+            self.sums = [Sums::default(); 3];
+            self.measured = 0;
+        }
+    }
+
     /// Whether the beats should move by half a period; if so the evidence starts afresh.
     pub fn take_verdict(&mut self) -> bool {
         if self.measured < self.min_beats {

@@ -37,6 +37,8 @@ pub(super) struct TempoTracker {
     /// An alternative level needs this many times the current level's beat-grid onset rate.
     level_margin: f64,
     period: Option<f64>,
+    /// See [`TempoSetup::level_frames`].
+    level_frames: usize,
 }
 
 /// What [`TempoTracker::new`] needs.
@@ -59,6 +61,8 @@ pub(super) struct TempoSetup {
     pub salience_floor: f64,
     /// Lag (frames) at which a windowed autocorrelation's taper would reach 0.
     pub taper_frames: f64,
+    /// Frames of onset history kept (at least `level_frames`).
+    pub history_frames: usize,
     /// Frames of onset history the level check folds.
     pub level_frames: usize,
     /// See [`TempoTracker::level_margin`].
@@ -78,7 +82,7 @@ impl TempoTracker {
             .collect();
         let lags = COMB_WEIGHTS.len() * longest + 1;
         Self {
-            history: vec![0.0; 2 * lags.max(setup.level_frames)],
+            history: vec![0.0; 2 * lags.max(setup.level_frames).max(setup.history_frames)],
             pos: 0,
             acf: vec![0.0; lags],
             decay: (-1.0 / (setup.memory_seconds * fps).max(1.0)).exp() as f32,
@@ -93,6 +97,7 @@ impl TempoTracker {
             level: 1.0,
             level_margin: setup.level_margin,
             period: None,
+            level_frames: setup.level_frames,
         }
     }
 
@@ -162,8 +167,8 @@ impl TempoTracker {
     /// `level_margin` times its rate (octaves are left to the comb and the prior: the faster
     /// grid always lands on more in total).
     fn check_level(&mut self, base: f64) -> f64 {
-        let kept = self.history.len() / 2;
-        let recent = &self.history[self.pos..self.pos + kept];
+        let recent = self.recent();
+        let recent = &recent[recent.len().saturating_sub(self.level_frames.max(3))..];
         let (shortest, longest) = (self.shortest as f64, (self.shortest + self.prior.len() - 1) as f64);
         let rate = |ratio: f64| {
             let period = base * ratio;
@@ -182,6 +187,12 @@ impl TempoTracker {
         }
         self.level = best.0;
         self.level
+    }
+
+    /// The onset values kept, oldest first (the newest last).
+    pub fn recent(&self) -> &[f32] {
+        let kept = self.history.len() / 2;
+        &self.history[self.pos..self.pos + kept]
     }
 
     /// The current beat period, frames, once one was estimated.
@@ -260,6 +271,7 @@ mod tests {
             hysteresis: 1.1,
             salience_floor: 0.3,
             taper_frames: 1200.0,
+            history_frames: 800,
             level_frames: 800,
             level_margin: 1.1,
         }
