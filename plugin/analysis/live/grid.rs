@@ -9,7 +9,7 @@
 use crate::analysis::auto::smooth;
 
 /// Phase jumps of at least this share of a period (to about the off-beat) need the margin.
-const OFF_BEAT_ZONE: f64 = 0.35;
+const OFF_BEAT_ZONE: f64 = 0.4;
 
 /// The grid the next beats are predicted on.
 pub(super) struct WindowGrid {

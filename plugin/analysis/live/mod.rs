@@ -106,7 +106,7 @@ pub struct LiveParams {
     pub tightness: f32,
     /// A window's phase within this share of a period of the announced beats' agrees with them.
     pub phase_tolerance: f64,
-    /// A window's phase near the announced beats' off-beat (a third of a period or more away)
+    /// A window's phase near the announced beats' off-beat (0.4 period or more away)
     /// must score this many times the announced phase's beat chain to replace it.
     pub phase_jump_margin: f32,
     /// A beat is announced when it is predicted within this many seconds.
@@ -157,7 +157,7 @@ impl Default for LiveParams {
             level_margin: 1.1,
             tempo_update_seconds: 0.1,
             lock_seconds: 2.0,
-            retrack_seconds: 8.0,
+            retrack_seconds: 10.0,
             retrack_hop_seconds: 0.5,
             tightness: offline.tightness,
             phase_tolerance: 0.1,
