@@ -8,7 +8,8 @@
 //!    rectified, divided by its running RMS.
 //! 2. **Tempo** (`tempo`): a leaky autocorrelation of that curve (every lag forgets with the same
 //!    time constant), scored with the offline tempogram's comb and log-Gaussian prior; the
-//!    period follows its own peak and jumps to another only when that one is clearly better.
+//!    period follows its own peak and jumps to another only when that one is clearly better,
+//!    or when a 2 s memory copy of the same scores has held another period for 0.8 s.
 //! 3. **Beat phase** (`grid`): every half second the last seconds of that curve are tracked
 //!    again with the offline dynamic programming (Ellis 2007) at the current period; the best
 //!    chain's last beat and the period give the grid the next beats are predicted on. A window
@@ -392,7 +393,9 @@ impl LiveTracker {
             self.locked = true;
         }
         if let Some(period) = self.tempo.period()
-            && (n.is_multiple_of(self.hop_frames) || self.grid.next_at_or_after(0.0).is_none())
+            && (n.is_multiple_of(self.hop_frames)
+                || (n.is_multiple_of(self.update_frames) && self.tempo.changed())
+                || self.grid.next_at_or_after(0.0).is_none())
         {
             // Re-track the window (the frames heard since the last silence, at most).
             let recent = self.tempo.recent();

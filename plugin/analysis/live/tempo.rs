@@ -10,6 +10,16 @@ const COMB_WEIGHTS: [f64; 4] = [1.0, 0.5, 0.25, 0.5];
 const HALF_WEIGHT: f64 = 0.5;
 /// The metrical levels the level check weighs against the comb's period.
 const LEVELS: [f64; 3] = [1.0, 2.0 / 3.0, 1.5];
+/// The change detector's autocorrelation memory, seconds.
+const SHORT_MEMORY_SECONDS: f64 = 2.0;
+/// The short memory's best period must differ from the current one by more than this share…
+const CHANGE_SHARE: f64 = 0.04;
+/// … (and not be within it of a metrical relative: those are the level check's and the salience's) …
+const RELATIVES: [f64; 4] = [0.5, 2.0 / 3.0, 1.5, 2.0];
+/// … its score must be this many times the short score at the current period's peak …
+const CHANGE_MARGIN: f64 = 1.5;
+/// … and it must hold (within a frame) for this many seconds of updates.
+const CHANGE_SECONDS: f64 = 0.8;
 
 /// The tempo estimate of the stream so far.
 pub(super) struct TempoTracker {
@@ -19,6 +29,18 @@ pub(super) struct TempoTracker {
     /// Leaky autocorrelation at lags `0..acf.len()`.
     acf: Vec<f32>,
     decay: f32,
+    /// The change detector: the same autocorrelation with a short memory, its scores, the
+    /// candidate it has preferred to the current period and since when (the frame count).
+    short_acf: Vec<f32>,
+    short_decay: f32,
+    short_scores: Vec<f64>,
+    pending: Option<(usize, usize)>,
+    /// Onset frames pushed so far.
+    pushed: usize,
+    /// Frames a change must hold for.
+    hold: usize,
+    /// Whether the last update switched the period to the change detector's.
+    changed: bool,
     /// Candidate periods: whole lags `shortest..shortest + prior.len()` frames, and their prior weights.
     shortest: usize,
     prior: Vec<f64>,
@@ -86,6 +108,13 @@ impl TempoTracker {
             pos: 0,
             acf: vec![0.0; lags],
             decay: (-1.0 / (setup.memory_seconds * fps).max(1.0)).exp() as f32,
+            short_acf: vec![0.0; lags],
+            short_decay: (-1.0 / (SHORT_MEMORY_SECONDS * fps).max(1.0)).exp() as f32,
+            short_scores: vec![0.0; prior.len()],
+            pending: None,
+            pushed: 0,
+            hold: (CHANGE_SECONDS * fps).round() as usize,
+            changed: false,
             scores: vec![0.0; prior.len()],
             salience: vec![0.0; prior.len()],
             salience_floor: setup.salience_floor,
@@ -108,34 +137,32 @@ impl TempoTracker {
         self.history[self.pos] = onset;
         self.history[self.pos + kept] = onset;
         self.pos = (self.pos + 1) % kept;
+        self.pushed += 1;
         // The newest `lags` values, oldest first: lag `l` pairs the newest with `recent[lags - 1 - l]`.
         let recent = &self.history[self.pos + kept - lags..self.pos + kept];
         let decay = self.decay;
-        for (a, &past) in self.acf.iter_mut().zip(recent.iter().rev()) {
+        let short = self.short_decay;
+        for ((a, s), &past) in self.acf.iter_mut().zip(self.short_acf.iter_mut()).zip(recent.iter().rev()) {
             *a = decay * *a + onset * past;
+            *s = short * *s + onset * past;
         }
         if self.acf[0] < 1e-20 {
             // A long silence: nothing left to remember (and no denormals).
             self.acf.fill(0.0);
         }
+        if self.short_acf[0] < 1e-20 {
+            self.short_acf.fill(0.0);
+        }
     }
 
     /// Re-estimates the period from the autocorrelation; the current period, frames.
     pub fn update(&mut self) -> Option<f64> {
-        let energy = f64::from(self.acf[0]);
-        if energy <= 0.0 {
+        self.changed = false;
+        if self.acf[0] <= 0.0 {
             return self.period;
         }
-        // As in a windowed autocorrelation, a lag counts less the fewer products it sums.
-        let taper = self.taper;
-        let acf = |lag: usize| f64::from(self.acf[lag]) / energy * (1.0 - lag as f64 / taper).max(0.0);
-        for (k, (score, &prior)) in self.scores.iter_mut().zip(&self.prior).enumerate() {
-            let lag = self.shortest + k;
-            let comb: f64 = COMB_WEIGHTS.iter().enumerate().map(|(m, w)| w * acf((m + 1) * lag)).sum();
-            // The half period at a fractional lag for odd periods.
-            let half = 0.5 * (acf(lag / 2) + acf(lag.div_ceil(2)));
-            *score = (comb + HALF_WEIGHT * half) * prior;
-        }
+        comb_scores(&self.acf, self.taper, self.shortest, &self.prior, &mut self.scores);
+        comb_scores(&self.short_acf, self.taper, self.shortest, &self.prior, &mut self.short_scores);
         // The empirical prior: tempi the song has dwelt on so far weigh more, so a section whose
         // dotted or half-time pulse is locally as periodic as the beat does not take over.
         let top = self.scores.iter().copied().fold(0.0, f64::max);
@@ -150,15 +177,55 @@ impl TempoTracker {
         let best = argmax(&self.scores);
         let chosen = match self.current {
             None => best,
-            Some(current) => {
-                let peak = climb(&self.scores, current);
-                if self.scores[best] > self.hysteresis * self.scores[peak] { best } else { peak }
-            }
+            Some(current) => match self.detect_change(current) {
+                Some(new) => {
+                    // The long memory restarts from the short one: the old tempo is gone.
+                    self.acf.copy_from_slice(&self.short_acf);
+                    self.changed = true;
+                    new
+                }
+                None => {
+                    let peak = climb(&self.scores, current);
+                    if self.scores[best] > self.hysteresis * self.scores[peak] { best } else { peak }
+                }
+            },
         };
         self.current = Some(chosen);
         let base = self.refined(chosen);
         self.period = Some(base * self.check_level(base));
         self.period
+    }
+
+    /// The change detector: the short memory's best candidate, once it has differed from the
+    /// current period (by more than [`CHANGE_SHARE`], and not as a metrical relative), scored
+    /// [`CHANGE_MARGIN`] times the short score at the current period's peak and held within a
+    /// frame for [`CHANGE_SECONDS`].
+    fn detect_change(&mut self, current: usize) -> Option<usize> {
+        let best = argmax(&self.short_scores);
+        let own = climb(&self.short_scores, current);
+        let ratio = (self.shortest + best) as f64 / (self.shortest + current) as f64;
+        let differs = (ratio - 1.0).abs() > CHANGE_SHARE
+            && RELATIVES.iter().all(|r| (ratio / r - 1.0).abs() > CHANGE_SHARE)
+            && self.short_scores[best] > CHANGE_MARGIN * self.short_scores[own];
+        if !differs {
+            self.pending = None;
+            return None;
+        }
+        let since = match self.pending {
+            Some((candidate, since)) if candidate.abs_diff(best) <= 1 => since,
+            _ => self.pushed,
+        };
+        self.pending = Some((best, since));
+        if self.pushed - since < self.hold {
+            return None;
+        }
+        self.pending = None;
+        Some(best)
+    }
+
+    /// Whether the last update switched the period to the change detector's.
+    pub fn changed(&self) -> bool {
+        self.changed
     }
 
     /// The duple/triple level check of the offline tracker, made causal: of the comb's period
@@ -229,6 +296,24 @@ fn grid_rate(recent: &[f32], period: f64) -> f64 {
         .map(|phase| (0..beats).map(|k| f64::from(near(phase as f64 + k as f64 * period))).sum::<f64>())
         .fold(0.0, f64::max);
     best / beats as f64 / period
+}
+
+/// The comb score of every candidate period (lags from `shortest`) in `acf`, times `prior`.
+fn comb_scores(acf: &[f32], taper: f64, shortest: usize, prior: &[f64], scores: &mut [f64]) {
+    let energy = f64::from(acf[0]);
+    if energy <= 0.0 {
+        scores.fill(0.0);
+        return;
+    }
+    // As in a windowed autocorrelation, a lag counts less the fewer products it sums.
+    let acf = |lag: usize| f64::from(acf[lag]) / energy * (1.0 - lag as f64 / taper).max(0.0);
+    for (k, (score, &prior)) in scores.iter_mut().zip(prior).enumerate() {
+        let lag = shortest + k;
+        let comb: f64 = COMB_WEIGHTS.iter().enumerate().map(|(m, w)| w * acf((m + 1) * lag)).sum();
+        // The half period at a fractional lag for odd periods.
+        let half = 0.5 * (acf(lag / 2) + acf(lag.div_ceil(2)));
+        *score = (comb + HALF_WEIGHT * half) * prior;
+    }
 }
 
 fn argmax(values: &[f64]) -> usize {
