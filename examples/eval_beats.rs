@@ -1,34 +1,42 @@
-// Scores beat tracking on a folder of songs with ground truth.
+// Scores beat tracking on folders of songs with ground truth.
 //
-//     cargo run --release --example eval_beats -- FOLDER [--algorithm default|thesis] [--threshold 0.9]
+//     cargo run --release --example eval_beats -- FOLDER... [--algorithm default|thesis] [--threshold 0.9]
 //
-// Every `X.wav` (or .ogg/.flac/.mp3) in FOLDER that has an `X.beats` beside it
+// Every `X.wav` (or .ogg/.flac/.mp3) in each FOLDER that has an `X.beats` beside it
 // (one beat per line: time in seconds, optionally a tab and the beat's number in
 // its bar) is analysed and scored with the metrics of mir_eval.beat: F-measure
 // (±70 ms), CMLt and AMLt, beats before 5 s ignored; tempo Acc1/Acc2 against the
 // median annotated interval; and, where the truth numbers its beats, how often the
-// bar position and the strong/weak label agree. Prints one row per song and the means.
+// bar position and the strong/weak label agree. Prints one row per song and the means;
+// where a folder has a `manifest.tsv` (tools/devset/), also the means of each `split`
+// and of the songs marked `yes` in a yes/no column. "off" counts the songs with the
+// off-beat signature: AMLt at least 0.9 but F below 0.5 (the right tempo, half a beat off).
 
-use std::path::{Path, PathBuf};
+#[path = "support/dev_set.rs"]
+mod dev_set;
+
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 use bevy_music_dance::analysis::eval::{bar_agreement, reference_tempo, score_beats, tempo_accuracy, trim_beats};
 use bevy_music_dance::analysis::thesis::ThesisParams;
-use bevy_music_dance::analysis::{self, AnalysisSettings, parse_beat_list};
+use bevy_music_dance::analysis::{self, AnalysisSettings};
 use bevy_music_dance::audio::decode_song;
+use dev_set::DevSong;
 
-const USAGE: &str = "usage: eval_beats FOLDER [--algorithm default|thesis] [--threshold 0.9]
+const USAGE: &str = "usage: eval_beats FOLDER... [--algorithm default|thesis] [--threshold 0.9]
 
-  FOLDER       songs (X.wav, .ogg, .flac, .mp3) each with its ground truth X.beats
+  FOLDER       songs (X.wav, .ogg, .flac, .mp3) each with its ground truth X.beats,
+               and optionally a manifest.tsv (tools/devset/) whose groups are scored too
   --algorithm  default (automatic, the plugin's) or thesis (thesis chapter 3)
   --threshold  the thesis algorithm's percentage threshold (default 0.9)";
-
-const AUDIO_EXTENSIONS: [&str; 4] = ["wav", "ogg", "flac", "mp3"];
 
 /// One scored song.
 struct Row {
     name: String,
+    /// Manifest groups the song belongs to, e.g. `split=held`, `electronic_44`.
+    groups: Vec<String>,
     f_measure: f64,
     cml_t: f64,
     aml_t: f64,
@@ -53,31 +61,38 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Vec<String>) -> Result<(), String> {
-    let (folder, settings) = parse_args(&args)?;
-    let songs = songs_in(&folder)?;
-    if songs.is_empty() {
-        return Err(format!("no songs with a .beats file in {}", folder.display()));
+    let (folders, settings) = parse_args(&args)?;
+    let mut songs = Vec::new();
+    for folder in &folders {
+        songs.extend(dev_set::songs_in(folder)?);
     }
     println!(
         "{:<24} {:>6} {:>6} {:>6} {:>7} {:>7} {:>4} {:>4} {:>6} {:>6} {:>7}",
         "song", "F", "CMLt", "AMLt", "BPM", "ref", "Acc1", "Acc2", "inBar", "strong", "×rt"
     );
     let mut rows = Vec::new();
-    for (audio_path, beats_path) in songs {
-        match score_song(&audio_path, &beats_path, &settings) {
+    for song in &songs {
+        match score_song(song, &settings) {
             Ok(row) => {
                 print_row(&row);
                 rows.push(row);
             }
-            Err(message) => eprintln!("{}: {message}", audio_path.display()),
+            Err(message) => eprintln!("{}: {message}", song.audio.display()),
         }
     }
-    print_means(&rows);
+    let mut groups: Vec<&String> = rows.iter().flat_map(|r| &r.groups).collect();
+    groups.sort();
+    groups.dedup();
+    for group in groups {
+        let members: Vec<&Row> = rows.iter().filter(|r| r.groups.contains(group)).collect();
+        print_means(group, &members);
+    }
+    print_means("ALL", &rows.iter().collect::<Vec<_>>());
     Ok(())
 }
 
-fn parse_args(args: &[String]) -> Result<(PathBuf, AnalysisSettings), String> {
-    let mut folder = None;
+fn parse_args(args: &[String]) -> Result<(Vec<PathBuf>, AnalysisSettings), String> {
+    let mut folders = Vec::new();
     let mut thesis = false;
     let mut threshold = None;
     let mut it = args.iter();
@@ -93,11 +108,13 @@ fn parse_args(args: &[String]) -> Result<(PathBuf, AnalysisSettings), String> {
                 threshold = Some(value.parse::<f32>().map_err(|_| format!("bad threshold {value:?}\n{USAGE}"))?);
             }
             "-h" | "--help" => return Err(USAGE.into()),
-            other if folder.is_none() && !other.starts_with("--") => folder = Some(PathBuf::from(other)),
+            other if !other.starts_with("--") => folders.push(PathBuf::from(other)),
             other => return Err(format!("unexpected argument {other:?}\n{USAGE}")),
         }
     }
-    let folder = folder.ok_or(USAGE)?;
+    if folders.is_empty() {
+        return Err(USAGE.into());
+    }
     let settings = if thesis {
         let mut params = ThesisParams::default();
         if let Some(t) = threshold {
@@ -107,35 +124,13 @@ fn parse_args(args: &[String]) -> Result<(PathBuf, AnalysisSettings), String> {
     } else {
         AnalysisSettings::default()
     };
-    Ok((folder, settings))
+    Ok((folders, settings))
 }
 
-/// (audio, truth) pairs in `folder`, sorted by name.
-fn songs_in(folder: &Path) -> Result<Vec<(PathBuf, PathBuf)>, String> {
-    let entries = std::fs::read_dir(folder).map_err(|e| format!("cannot read {}: {e}", folder.display()))?;
-    let mut songs: Vec<(PathBuf, PathBuf)> = entries
-        .filter_map(|entry| entry.ok().map(|e| e.path()))
-        .filter(|path| {
-            path.extension()
-                .and_then(|e| e.to_str())
-                .is_some_and(|e| AUDIO_EXTENSIONS.iter().any(|x| x.eq_ignore_ascii_case(e)))
-        })
-        .map(|path| {
-            let beats = path.with_extension("beats");
-            (path, beats)
-        })
-        .filter(|(_, beats)| beats.is_file())
-        .collect();
-    songs.sort();
-    Ok(songs)
-}
-
-fn score_song(audio_path: &Path, beats_path: &Path, settings: &AnalysisSettings) -> Result<Row, String> {
-    let name = audio_path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let text = std::fs::read_to_string(beats_path).map_err(|e| format!("cannot read {}: {e}", beats_path.display()))?;
-    let truth = parse_beat_list(&text).map_err(|e| format!("{}: {e}", beats_path.display()))?;
-    let bytes = std::fs::read(audio_path).map_err(|e| format!("cannot read: {e}"))?;
-    let song = decode_song(&bytes, &audio_path.to_string_lossy()).map_err(|e| e.to_string())?;
+fn score_song(dev: &DevSong, settings: &AnalysisSettings) -> Result<Row, String> {
+    let truth = dev.truth()?;
+    let bytes = std::fs::read(&dev.audio).map_err(|e| format!("cannot read: {e}"))?;
+    let song = decode_song(&bytes, &dev.audio.to_string_lossy()).map_err(|e| e.to_string())?;
     let start = Instant::now();
     let map = analysis::analyze(&song.audio, settings).map_err(|e| e.to_string())?;
     let analysis_seconds = start.elapsed().as_secs_f64();
@@ -147,7 +142,8 @@ fn score_song(audio_path: &Path, beats_path: &Path, settings: &AnalysisSettings)
     let tempo = tempo_accuracy(reference_bpm, map.tempo.bpm);
     let bars = bar_agreement(&truth, &map.beats);
     Ok(Row {
-        name,
+        name: dev.name.clone(),
+        groups: dev.groups(),
         f_measure: scores.f_measure,
         cml_t: scores.cml_t,
         aml_t: scores.aml_t,
@@ -160,6 +156,11 @@ fn score_song(audio_path: &Path, beats_path: &Path, settings: &AnalysisSettings)
         seconds: song.audio.duration(),
         analysis_seconds,
     })
+}
+
+/// The right tempo half a beat off: what a viewer sees first.
+fn off_beat(row: &Row) -> bool {
+    row.aml_t >= 0.9 && row.f_measure < 0.5
 }
 
 fn fraction(value: Option<f64>) -> String {
@@ -183,25 +184,25 @@ fn print_row(row: &Row) {
     );
 }
 
-fn print_means(rows: &[Row]) {
+fn print_means(label: &str, rows: &[&Row]) {
     if rows.is_empty() {
         return;
     }
     let n = rows.len() as f64;
-    let mean = |f: &dyn Fn(&Row) -> f64| rows.iter().map(f).sum::<f64>() / n;
+    let mean = |f: &dyn Fn(&Row) -> f64| rows.iter().map(|r| f(r)).sum::<f64>() / n;
     let mean_of = |f: &dyn Fn(&Row) -> Option<f64>| {
-        let values: Vec<f64> = rows.iter().filter_map(f).collect();
+        let values: Vec<f64> = rows.iter().filter_map(|r| f(r)).collect();
         (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
     };
     let audio: f64 = rows.iter().map(|r| r.seconds).sum();
     let analysis: f64 = rows.iter().map(|r| r.analysis_seconds).sum();
     println!(
         "{:<24} {:>6.3} {:>6.3} {:>6.3} {:>7} {:>7} {:>4.2} {:>4.2} {:>6} {:>6} {:>7.0}",
-        format!("MEAN ({} songs, {:.1} min)", rows.len(), audio / 60.0),
+        format!("MEAN {label} ({} songs, {:.1} min)", rows.len(), audio / 60.0),
         mean(&|r| r.f_measure),
         mean(&|r| r.cml_t),
         mean(&|r| r.aml_t),
-        "",
+        format!("off {}", rows.iter().filter(|r| off_beat(r)).count()),
         "",
         mean(&|r| f64::from(u8::from(r.acc1))),
         mean(&|r| f64::from(u8::from(r.acc2))),

@@ -13,6 +13,8 @@
 //! (`analysis::eval::score_beats`: F-measure and AMLt, beats before 5 s ignored) next to the
 //! offline default analysis of the same song; one row per song, then the means.
 
+#[path = "support/dev_set.rs"]
+mod dev_set;
 #[path = "support/show.rs"]
 mod show;
 
@@ -21,7 +23,7 @@ use std::time::Instant;
 
 use bevy_music_dance::analysis::eval::score_beats;
 use bevy_music_dance::analysis::live::{LiveBeat, LiveTracker};
-use bevy_music_dance::analysis::{AnalysisSettings, ListedBeat, analyze, format_beat_list, parse_beat_list};
+use bevy_music_dance::analysis::{AnalysisSettings, ListedBeat, analyze, format_beat_list};
 use bevy_music_dance::audio::{Audio, decode_song};
 
 const USAGE: &str = "usage: live_beats SONG.wav [--block 512] [--beats OUT.beats]
@@ -153,6 +155,8 @@ fn play_song(args: &Args) -> Result<(), String> {
 
 /// One scored song of a folder.
 struct Row {
+    /// Manifest groups the song belongs to (`dev_set::DevSong::groups`).
+    groups: Vec<String>,
     live_f: f64,
     live_aml_t: f64,
     offline_f: f64,
@@ -162,43 +166,40 @@ struct Row {
 }
 
 fn score_folder(folder: &Path, block: usize) -> Result<(), String> {
-    let entries = std::fs::read_dir(folder).map_err(|e| format!("cannot read {}: {e}", folder.display()))?;
-    let mut songs: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("wav")) && p.with_extension("beats").is_file())
-        .collect();
-    songs.sort();
-    if songs.is_empty() {
-        return Err(format!("no X.wav with an X.beats in {}", folder.display()));
-    }
+    let songs = dev_set::songs_in(folder)?;
     println!(
         "{:<26} {:>6} {:>6} {:>6} {:>7} {:>7} {:>7} {:>4} {:>6}",
         "song", "F", "AMLt", "off F", "lead<", "lead~", "lead>", "late", "×rt"
     );
     let mut rows = Vec::new();
-    for path in &songs {
-        match score_song(path, block) {
+    for song in &songs {
+        match score_song(song, block) {
             Ok(row) => {
-                let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-                print_row(&name, &row);
+                print_row(&song.name, &row);
                 rows.push(row);
             }
-            Err(message) => eprintln!("{}: {message}", path.display()),
+            Err(message) => eprintln!("{}: {message}", song.audio.display()),
         }
     }
-    print_means(&rows);
+    let mut groups: Vec<&String> = rows.iter().flat_map(|r| &r.groups).collect();
+    groups.sort();
+    groups.dedup();
+    for group in groups {
+        print_means(group, &rows.iter().filter(|r| r.groups.contains(group)).collect::<Vec<_>>());
+    }
+    print_means("ALL", &rows.iter().collect::<Vec<_>>());
     Ok(())
 }
 
-fn score_song(path: &Path, block: usize) -> Result<Row, String> {
-    let text = std::fs::read_to_string(path.with_extension("beats")).map_err(|e| e.to_string())?;
-    let truth: Vec<f64> = parse_beat_list(&text)?.iter().map(|b| b.time).collect();
-    let audio = load(path)?;
+fn score_song(song: &dev_set::DevSong, block: usize) -> Result<Row, String> {
+    let truth: Vec<f64> = song.truth()?.iter().map(|b| b.time).collect();
+    let audio = load(&song.audio)?;
     let (beats, stream_seconds) = stream(&audio, block, |_| {});
     let live = score_beats(&truth, &beats.iter().map(|b| b.time).collect::<Vec<_>>());
     let map = analyze(&audio, &AnalysisSettings::default()).map_err(|e| e.to_string())?;
     let offline = score_beats(&truth, &map.beats.iter().map(|b| b.time).collect::<Vec<_>>());
     Ok(Row {
+        groups: song.groups(),
         live_f: live.f_measure,
         live_aml_t: live.aml_t,
         offline_f: offline.f_measure,
@@ -224,9 +225,9 @@ fn print_row(name: &str, row: &Row) {
     );
 }
 
-fn print_means(rows: &[Row]) {
+fn print_means(label: &str, rows: &[&Row]) {
     let n = rows.len().max(1) as f64;
-    let mean = |f: fn(&Row) -> f64| rows.iter().map(f).sum::<f64>() / n;
+    let mean = |f: fn(&Row) -> f64| rows.iter().map(|r| f(r)).sum::<f64>() / n;
     let all: Vec<&Leads> = rows.iter().filter_map(|r| r.leads.as_ref()).collect();
     let min = all.iter().map(|l| l.min).fold(f64::INFINITY, f64::min);
     let max = all.iter().map(|l| l.max).fold(f64::NEG_INFINITY, f64::max);
@@ -237,7 +238,7 @@ fn print_means(rows: &[Row]) {
     let streamed: f64 = rows.iter().map(|r| r.stream_seconds).sum();
     println!(
         "{:<26} {:>6.3} {:>6.3} {:>6.3} {:>7.1} {:>7.1} {:>7.1} {:>4} {:>6.0}",
-        format!("MEAN ({} songs, {:.1} min)", rows.len(), audio / 60.0),
+        format!("MEAN {label} ({} songs, {:.1} min)", rows.len(), audio / 60.0),
         mean(|r| r.live_f),
         mean(|r| r.live_aml_t),
         mean(|r| r.offline_f),

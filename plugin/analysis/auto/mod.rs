@@ -26,6 +26,7 @@ mod level;
 mod loudness;
 mod meter;
 mod phase;
+mod phase_weights;
 mod sections;
 mod slips;
 mod spectrum;
@@ -38,6 +39,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::analysis::{AnalysisError, AnalysisSettings, Beat, BeatMap, Tempo, TempoCandidate};
 use crate::audio::Audio;
+use phase::PhaseCurves;
 
 /// Constants of the default algorithm. None of them is a per-song setting: the
 /// defaults are meant for every song.
@@ -132,27 +134,8 @@ const SILENCE_PEAK: f32 = 1e-6;
 /// Analyses `audio` with the default algorithm.
 pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisError> {
     check_params(params)?;
-    if audio.samples.is_empty() {
-        return Err(AnalysisError::Empty);
-    }
-    if audio.sample_rate < MIN_SAMPLE_RATE {
-        return Err(AnalysisError::InvalidSampleRate(audio.sample_rate));
-    }
+    let peak = checked_peak(audio)?;
     let duration = audio.duration();
-    if duration < MIN_SECONDS {
-        return Err(AnalysisError::TooShort { seconds: duration, minimum: MIN_SECONDS });
-    }
-    let mut peak = 0f32;
-    for (index, &s) in audio.samples.iter().enumerate() {
-        if !s.is_finite() {
-            return Err(AnalysisError::NonFinite { index });
-        }
-        peak = peak.max(s.abs());
-    }
-    if peak < SILENCE_PEAK {
-        return Err(AnalysisError::Silent);
-    }
-
     let features = spectrum::analyze_frames(&audio.samples, audio.sample_rate, peak, params);
     let fps = features.frame_rate;
     let novelty = normalised_novelty(&features.onset, fps).ok_or(AnalysisError::NoBeats)?;
@@ -172,13 +155,9 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
     let frames = level::best_level(&score, &estimate.local_period, &estimate.tempogram, params.tightness);
     let frames = sections::at_main_tempo(&score, frames, &estimate.tempogram, params.tightness);
     let frames = slips::align(&frames, &score);
-    // A band with no onsets at all (silence there) gives a flat curve, not an error.
-    let band_novelty = |onset: &[f32]| normalised_novelty(onset, fps).unwrap_or_else(|| vec![0.0; novelty.len()]);
-    let low = band_novelty(&features.low_onset);
-    let phase_radius = ((estimate.period / 16.0).round() as usize).max(1);
-    let bright = band_novelty(&features.bright_onset);
-    let frames = match phase::best_shift(&novelty, &bright, &low, &frames, phase_radius) {
-        Some(fraction) => phase::shift(&frames, fraction, novelty.len()),
+    let curves = phase_curves(&features, novelty);
+    let frames = match phase::best_shift(&curves, &frames) {
+        Some(fraction) => phase::shift(&frames, fraction, curves.full.len()),
         None => frames,
     };
     if frames.len() < 2 {
@@ -186,7 +165,7 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
     }
 
     let radius = ((estimate.period / 8.0).round() as usize).max(1);
-    let bass = band_novelty(&features.bass_onset);
+    let bass = band_novelty(&features.bass_onset, fps);
     let bass_accents = meter::accents_at(&bass, &frames, radius);
     let change = meter::harmonic_change(&features.chroma, &frames);
     let per_bar = meter::beats_per_bar(&bass_accents, params.triple_meter_bias);
@@ -224,6 +203,86 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
         structure: super::Structure::default(),
     })
 }
+
+/// The largest absolute sample of `audio`, once it is known to be analysable.
+fn checked_peak(audio: &Audio) -> Result<f32, AnalysisError> {
+    if audio.samples.is_empty() {
+        return Err(AnalysisError::Empty);
+    }
+    if audio.sample_rate < MIN_SAMPLE_RATE {
+        return Err(AnalysisError::InvalidSampleRate(audio.sample_rate));
+    }
+    let duration = audio.duration();
+    if duration < MIN_SECONDS {
+        return Err(AnalysisError::TooShort { seconds: duration, minimum: MIN_SECONDS });
+    }
+    let mut peak = 0f32;
+    for (index, &s) in audio.samples.iter().enumerate() {
+        if !s.is_finite() {
+            return Err(AnalysisError::NonFinite { index });
+        }
+        peak = peak.max(s.abs());
+    }
+    if peak < SILENCE_PEAK {
+        return Err(AnalysisError::Silent);
+    }
+    Ok(peak)
+}
+
+/// The curves the beat phase is judged on, `novelty` being the full band's.
+fn phase_curves(features: &spectrum::Features, novelty: Vec<f32>) -> PhaseCurves {
+    let fps = features.frame_rate;
+    let octave =
+        |k: usize| -> Vec<f32> { features.octave_onset.iter().skip(k).step_by(spectrum::OCTAVES).copied().collect() };
+    PhaseCurves {
+        bright: band_novelty(&features.bright_onset, fps),
+        low: band_novelty(&features.low_onset, fps),
+        octaves: std::array::from_fn(|k| band_novelty(&octave(k), fps)),
+        full: novelty,
+    }
+}
+
+/// A band's novelty; a band with no onsets at all (silence there) gives a flat curve.
+fn band_novelty(onset: &[f32], fps: f64) -> Vec<f32> {
+    normalised_novelty(onset, fps).unwrap_or_else(|| vec![0.0; onset.len()])
+}
+
+/// The beat phase features of given beats in a song, for fitting the phase model
+/// (`examples/phase_features.rs`, `tools/phase/fit.py`): the features the tracker
+/// judges its own beats by.
+pub struct PhaseProbe {
+    curves: PhaseCurves,
+    frame_rate: f64,
+}
+
+impl PhaseProbe {
+    /// Runs the front end of [`analyze`] on `audio`.
+    pub fn new(audio: &Audio, params: &AutoParams) -> Result<Self, AnalysisError> {
+        check_params(params)?;
+        let peak = checked_peak(audio)?;
+        let features = spectrum::analyze_frames(&audio.samples, audio.sample_rate, peak, params);
+        let novelty = normalised_novelty(&features.onset, features.frame_rate).ok_or(AnalysisError::NoBeats)?;
+        Ok(Self { frame_rate: features.frame_rate, curves: phase_curves(&features, novelty) })
+    }
+
+    /// The features ([`PHASE_FEATURE_NAMES`]) of beats at `beat_times` (seconds); those
+    /// outside the song are left out. `None` for fewer than 8 beats.
+    pub fn features(&self, beat_times: &[f64]) -> Option<[f64; phase::FEATURES]> {
+        let frames: Vec<usize> = beat_times
+            .iter()
+            .map(|t| (t * self.frame_rate).round())
+            .filter(|&f| f >= 0.0 && f < self.curves.full.len() as f64)
+            .map(|f| f as usize)
+            .collect();
+        (frames.len() >= 8).then(|| phase::half_beat_features(&self.curves, &frames))
+    }
+}
+
+/// Names of the beat phase features, in the order of [`PhaseProbe::features`].
+pub const PHASE_FEATURE_NAMES: [&str; phase::FEATURES] = [
+    "full", "bright", "low", "oct0", "oct1", "oct2", "oct3", "oct4", "oct5", "oct6", "oct7", "oct8", "back0", "back1",
+    "back2", "back3", "back4", "back5", "back6", "back7", "back8",
+];
 
 fn check_params(p: &AutoParams) -> Result<(), AnalysisError> {
     let bad = |name: &'static str, reason: &str| Err(AnalysisError::InvalidParameter { name, reason: reason.into() });

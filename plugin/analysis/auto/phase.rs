@@ -18,6 +18,9 @@
 //! decide it (swung off-beats are often as loud as the beats): the long-short
 //! order of the intervals does.
 
+use super::phase_weights;
+use super::spectrum::OCTAVES;
+
 /// How much more the sum of log ratios must favour a third-of-a-beat
 /// subdivision over the halfway one for the music to count as swung. Measured:
 /// 1.3 to 8.6 in swung songs, at most 0.5 in straight ones (docs/analysis.md).
@@ -29,20 +32,52 @@ const SWING_MARGIN: f64 = 1.0;
 /// sit near 17, where the ratios are only noise over the floor.
 const SWUNG_OFF_BEAT: f64 = 5.0;
 
-/// The fraction of a period by which `beats` should move, judged on the onset
-/// curves of the full band, the bright flux and the low band (strongest value
-/// within `radius` frames of each position): a third when the music swings and
-/// the beats sit on its off-beats, a half when the positions halfway between
-/// the beats carry the beat, none otherwise.
-pub fn best_shift(full: &[f32], bright: &[f32], low: &[f32], beats: &[usize], radius: usize) -> Option<f64> {
+/// The onset curves the beat phase is judged on, each normalised like the novelty:
+/// the full band, the bright flux, the low band and each octave.
+pub struct PhaseCurves {
+    pub full: Vec<f32>,
+    pub bright: Vec<f32>,
+    pub low: Vec<f32>,
+    pub octaves: [Vec<f32>; OCTAVES],
+}
+
+/// Features of [`half_beat_features`]: the log ratios on/halfway of the full band, the
+/// bright flux and the low band, then each octave's log ratio, then each octave's
+/// backbeat contrast.
+pub const FEATURES: usize = 3 + 2 * OCTAVES;
+
+/// What says that `beats`, rather than the positions halfway between them, are the beat.
+/// Every feature changes sign when the beats move by half a period, so a linear model
+/// without intercept judges both phases alike. An octave's backbeat contrast is how much
+/// more its onsets differ between alternate beats than between alternate midpoints: a
+/// snare or clap on 2 and 4 marks the beats that way, hi-hats on every off-beat do not.
+pub fn half_beat_features(curves: &PhaseCurves, beats: &[usize]) -> [f64; FEATURES] {
+    let radius = radius(beats);
+    let mut out = [0.0; FEATURES];
+    out[0] = log_ratio(&curves.full, beats, radius, 0.5);
+    out[1] = log_ratio(&curves.bright, beats, radius, 0.5);
+    out[2] = log_ratio(&curves.low, beats, radius, 0.5);
+    for (k, octave) in curves.octaves.iter().enumerate() {
+        out[3 + k] = log_ratio(octave, beats, radius, 0.5);
+        out[3 + OCTAVES + k] = backbeat_contrast(octave, beats, radius);
+    }
+    out
+}
+
+/// The fraction of a period by which `beats` should move: a third when the music
+/// swings and the beats sit on its off-beats, a half when the model
+/// ([`phase_weights::WEIGHTS`]) says the positions halfway between the beats carry the
+/// beat, none otherwise.
+pub fn best_shift(curves: &PhaseCurves, beats: &[usize]) -> Option<f64> {
     if beats.len() < 8 {
         return None;
     }
+    let radius = radius(beats);
     // Positive where the tracked beats carry more onset energy than the positions
     // `fraction` of the way to the next beat.
     let evidence = |fraction: f64| {
         let log_ratio = |curve: &[f32]| log_ratio(curve, beats, radius, fraction);
-        (log_ratio(full) + log_ratio(bright)) / 2.0 + log_ratio(low)
+        (log_ratio(&curves.full) + log_ratio(&curves.bright)) / 2.0 + log_ratio(&curves.low)
     };
     let half = evidence(0.5);
     let (third, two_thirds) = (evidence(1.0 / 3.0), evidence(2.0 / 3.0));
@@ -50,7 +85,31 @@ pub fn best_shift(full: &[f32], bright: &[f32], low: &[f32], beats: &[usize], ra
     if swung < half - SWING_MARGIN && swung < SWUNG_OFF_BEAT {
         return (third < two_thirds).then_some(1.0 / 3.0);
     }
-    (half < 0.0).then_some(0.5)
+    let features = half_beat_features(curves, beats);
+    let score: f64 = features.iter().zip(phase_weights::WEIGHTS).map(|(x, w)| x * w).sum();
+    (score < 0.0).then_some(0.5)
+}
+
+/// The onset energy at a position is the strongest value within a sixteenth of the
+/// median beat interval of it.
+fn radius(beats: &[usize]) -> usize {
+    let mut intervals: Vec<usize> = beats.windows(2).map(|w| w[1] - w[0]).collect();
+    intervals.sort_unstable();
+    intervals.get(intervals.len() / 2).map_or(1, |&i| ((i as f64 / 16.0).round() as usize).max(1))
+}
+
+/// Alternate beats' onset energy differs by this share of theirs, less what alternate
+/// midpoints' differs by.
+fn backbeat_contrast(curve: &[f32], beats: &[usize], radius: usize) -> f64 {
+    let mut on = [0f64; 2];
+    let mut between = [0f64; 2];
+    for (j, w) in beats.windows(2).enumerate() {
+        on[j % 2] += f64::from(peak_near(curve, w[0], radius));
+        between[j % 2] += f64::from(peak_near(curve, along(w[0], w[1], 0.5), radius));
+    }
+    let floor = 1e-3 * (beats.len() - 1) as f64;
+    let contrast = |pair: [f64; 2]| (pair[0] - pair[1]).abs() / (pair[0] + pair[1] + floor);
+    contrast(on) - contrast(between)
 }
 
 /// ln(onset energy at `beats` / at the positions `fraction` of the way to the next beat).
@@ -107,6 +166,17 @@ fn peak_near(curve: &[f32], at: usize, radius: usize) -> f32 {
 mod tests {
     use super::*;
 
+    /// The curves of a song with the given full band, bright flux and low band and
+    /// silent octaves.
+    fn curves(full: &[f32], bright: &[f32], low: &[f32]) -> PhaseCurves {
+        PhaseCurves {
+            full: full.to_vec(),
+            bright: bright.to_vec(),
+            low: low.to_vec(),
+            octaves: std::array::from_fn(|_| vec![0.0; full.len()]),
+        }
+    }
+
     /// Beats every 50 frames from frame 20, and a curve with pulses of the given
     /// heights on the beats and halfway between them.
     fn groove(on_beat: f32, off_beat: f32) -> (Vec<f32>, Vec<usize>) {
@@ -125,10 +195,10 @@ mod tests {
         let (upper, beats) = groove(2.0, 3.0);
         // Low band: the kick is on the tracked positions' midpoints, nothing on them.
         let (low, _) = groove(0.0, 2.0);
-        assert_eq!(best_shift(&upper, &upper, &low, &beats, 3), Some(0.5));
+        assert_eq!(best_shift(&curves(&upper, &upper, &low), &beats), Some(0.5));
         // Low band with the kick on the tracked beats: keep them.
         let (low, _) = groove(2.0, 0.2);
-        assert_eq!(best_shift(&upper, &upper, &low, &beats, 3), None);
+        assert_eq!(best_shift(&curves(&upper, &upper, &low), &beats), None);
     }
 
     #[test]
@@ -138,18 +208,18 @@ mod tests {
         let (bright, _) = groove(3.0, 0.5);
         // Low band: the kick mostly between the beats.
         let (low, _) = groove(1.0, 2.0);
-        assert_eq!(best_shift(&full, &bright, &low, &beats, 3), None);
+        assert_eq!(best_shift(&curves(&full, &bright, &low), &beats), None);
         // Tracked on the off-beat instead: the same song seen half a beat late.
         let late = |(on, off): (f32, f32)| groove(off, on).0;
-        assert_eq!(best_shift(&late((2.0, 1.8)), &late((3.0, 0.5)), &late((1.0, 2.0)), &beats, 3), Some(0.5));
+        assert_eq!(best_shift(&curves(&late((2.0, 1.8)), &late((3.0, 0.5)), &late((1.0, 2.0))), &beats), Some(0.5));
     }
 
     #[test]
     fn a_clear_beat_is_kept_and_short_lists_are_left_alone() {
         let (full, beats) = groove(3.0, 1.0);
         let (low, _) = groove(1.0, 1.2);
-        assert_eq!(best_shift(&full, &full, &low, &beats, 3), None);
-        assert_eq!(best_shift(&full, &full, &full, &beats[..5], 3), None);
+        assert_eq!(best_shift(&curves(&full, &full, &low), &beats), None);
+        assert_eq!(best_shift(&curves(&full, &full, &full), &beats[..5]), None);
     }
 
     /// Beats every 60 frames from frame 30, and a swung groove: strokes of
@@ -171,7 +241,7 @@ mod tests {
         // long and the short interval decides, not the loudness.
         for loudness in [1.0, 1.5] {
             let (curve, beats) = swung(1.0, loudness, 40);
-            assert_eq!(best_shift(&curve, &curve, &curve, &beats, 3), Some(1.0 / 3.0));
+            assert_eq!(best_shift(&curves(&curve, &curve, &curve), &beats), Some(1.0 / 3.0));
             let moved = shift(&beats, 1.0 / 3.0, curve.len());
             assert!(moved.iter().all(|&b| (b - 30) % 60 == 0), "{moved:?}");
         }
@@ -180,7 +250,7 @@ mod tests {
     #[test]
     fn beats_on_a_swung_beat_stay() {
         let (curve, beats) = swung(1.0, 1.5, 0);
-        assert_eq!(best_shift(&curve, &curve, &curve, &beats, 3), None);
+        assert_eq!(best_shift(&curves(&curve, &curve, &curve), &beats), None);
     }
 
     #[test]

@@ -1,7 +1,8 @@
 //! One pass of short-time Fourier analysis that yields every per-frame feature the
 //! default algorithm needs: the onset-strength (spectral flux) curve, a bass-band
 //! flux and a chroma for the bar phase, a low-band and a bright flux for the beat
-//! phase, and the K-weighted power for loudness.
+//! phase, the flux of each octave for the beat phase decision, and the K-weighted
+//! power for loudness.
 
 use std::f64::consts::PI;
 
@@ -10,6 +11,9 @@ use rustfft::num_complex::Complex;
 
 use super::AutoParams;
 use super::kweight::KWeighting;
+
+/// Octaves of [`Features::octave_onset`]: 30 Hz to 15 kHz at the default `min_hz`.
+pub const OCTAVES: usize = 9;
 
 /// The per-frame features. Frame `i` is centred on `i / frame_rate` seconds.
 #[derive(Clone, Debug, Default)]
@@ -24,6 +28,9 @@ pub struct Features {
     /// The flux with each band weighted by the bins it spans, as a linear-frequency
     /// flux weighs it: the noise of snare drums and cymbals dominates it.
     pub bright_onset: Vec<f32>,
+    /// The flux of each octave from `min_hz` up ([`OCTAVES`] values per frame, the
+    /// last octave taking every band above it): which instruments play on the beat.
+    pub octave_onset: Vec<f32>,
     /// Mean square of the K-weighted signal in the frame (BS.1770 weighting).
     pub k_power: Vec<f32>,
     /// Chroma: spectral power folded onto the 12 pitch classes, 12 values per frame.
@@ -64,6 +71,7 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
         bass_onset: Vec::with_capacity(frames),
         low_onset: Vec::with_capacity(frames),
         bright_onset: Vec::with_capacity(frames),
+        octave_onset: Vec::with_capacity(frames * OCTAVES),
         k_power: Vec::with_capacity(frames),
         chroma: Vec::with_capacity(frames * 12),
     };
@@ -103,11 +111,13 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
             let previous = (out.onset.len() + 1) % (lag + 1); // the spectrum `lag` frames back
             bands.log_magnitudes(p, &mut history[slot]);
             let (mut flux, mut bass, mut low, mut bright) = (0f32, 0f32, 0f32, 0f32);
+            let mut octaves = [0f32; OCTAVES];
             if out.onset.len() >= lag {
                 for (b, (now, before)) in history[slot].iter().zip(&history[previous]).enumerate() {
                     let rise = (now - before).max(0.0);
                     flux += rise;
                     bright += rise * bands.width[b];
+                    octaves[bands.octave[b]] += rise;
                     if b < bands.bass_count {
                         bass += rise;
                     }
@@ -120,6 +130,7 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
             out.bass_onset.push(bass);
             out.low_onset.push(low);
             out.bright_onset.push(bright);
+            out.octave_onset.extend_from_slice(&octaves);
             out.k_power.push(p.iter().zip(&k_gain).map(|(p, g)| p * g).sum());
             let mut chroma = [0f32; 12];
             for (p, &class) in p.iter().zip(&pitch_class) {
@@ -168,6 +179,8 @@ struct FilterBank {
     count: usize,
     /// Bins in each band.
     width: Vec<f32>,
+    /// The octave above `min_hz` each band starts in, at most `OCTAVES - 1`.
+    octave: Vec<usize>,
     bass_count: usize,
     low_count: usize,
 }
@@ -180,6 +193,7 @@ impl FilterBank {
         let mut bass_count = 0;
         let mut low_count = 0;
         let mut last_raw = None;
+        let mut octave = Vec::new();
         for (k, slot) in band_of_bin.iter_mut().enumerate().skip(1) {
             let f = k as f64 * rate / size as f64;
             if f < config.min_hz || f > max_hz {
@@ -190,6 +204,7 @@ impl FilterBank {
             if last_raw != Some(raw) {
                 last_raw = Some(raw);
                 count += 1;
+                octave.push(((f / config.min_hz).log2().floor() as usize).min(OCTAVES - 1));
                 if f < config.bass_max_hz {
                     bass_count = count;
                 }
@@ -201,7 +216,7 @@ impl FilterBank {
         }
         let mut width = vec![0f32; count];
         band_of_bin.iter().filter(|&&b| b != usize::MAX).for_each(|&b| width[b] += 1.0);
-        Self { band_of_bin, count, width, bass_count, low_count }
+        Self { band_of_bin, count, width, octave, bass_count, low_count }
     }
 
     /// Log-compressed band magnitudes `ln(1 + sqrt(band power))` of one power spectrum.
