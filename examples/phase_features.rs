@@ -17,7 +17,7 @@ mod show;
 
 use std::path::PathBuf;
 
-use bevy_music_dance::analysis::auto::{AutoParams, PHASE_FEATURE_NAMES, PhaseProbe};
+use bevy_music_dance::analysis::auto::{AutoParams, PhaseProbe, phase_feature_names};
 use bevy_music_dance::audio::decode_song;
 
 const USAGE: &str = "usage: phase_features FOLDER... > features.tsv";
@@ -33,7 +33,7 @@ fn run(folders: Vec<PathBuf>) -> Result<(), String> {
     if folders.is_empty() || folders.iter().any(|f| f.to_string_lossy().starts_with('-')) {
         return Err(USAGE.into());
     }
-    println!("set\tsong\tgroups\tkind\t{}", PHASE_FEATURE_NAMES.join("\t"));
+    println!("set\tsong\tgroups\tkind\t{}", phase_feature_names().join("\t"));
     for folder in &folders {
         let set = folder.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         for song in dev_set::songs_in(folder)? {

@@ -10,11 +10,13 @@ half a period where the weighted sum of their phase features is negative
 beat, so the true beats of the development sets are the positive examples and their
 negations the negative ones, and a logistic regression without intercept fits the weights.
 It is fitted on the `window` rows (64 true beats each) of the songs not marked
-`split=held`, each song weighing the same whatever its length, with an L2 penalty pulling
+`split=held`, each set weighing the same, and each song within it, with an L2 penalty pulling
 the weights towards the hand-made rule they replace (full band and bright flux ½ each, low
 band 1, the rest 0), so a feature the data says little about keeps the old rule's weight.
 Prints each set's and split's per-song accuracy on the `song` rows (all true beats), the
-held-out rows apart, and with --write the Rust source of the weights.
+held-out rows apart; with --cv, the accuracy of models fitted without each group (a set's
+songs that share the name's first word: a package, a style) on that group, for several
+penalties; with --write the Rust source of the weights.
 
 Standard library and numpy only.
 """
@@ -23,8 +25,8 @@ import sys
 import numpy as np
 
 PRIOR = {'full': 0.5, 'bright': 0.5, 'low': 1.0}
-# Strength of the pull towards PRIOR, in songs' worth of evidence.
-PENALTY = 2.0
+# Strength of the pull towards PRIOR, in sets' worth of evidence.
+PENALTY = 0.05
 
 
 def read(path):
@@ -67,8 +69,40 @@ def report(names, meta, x, w, label):
     print(f'  all songs: {sum(total)}/{len(total)}')
 
 
+def group_of(m):
+    return m[0] + '/' + m[1].split('_')[0]
+
+
+def cross_validate(names, meta, x, prior):
+    """Leave-one-group-out per-song accuracy of the fitted model, for several penalties."""
+    train = [i for i, m in enumerate(meta) if m[3] == 'window' and 'split=held' not in m[2]]
+    songs = [i for i, m in enumerate(meta) if m[3] == 'song' and 'split=held' not in m[2]]
+    groups = sorted({group_of(meta[i]) for i in songs})
+    for penalty in [0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5]:
+        right = 0
+        for g in groups:
+            rows = [i for i in train if group_of(meta[i]) != g]
+            w = fit(x[rows], song_weights(meta, rows), prior, penalty)
+            right += sum(x[i] @ w > 0 for i in songs if group_of(meta[i]) == g)
+        print(f'penalty {penalty:>5}: {right}/{len(songs)} songs on the beat, each group left out ({len(groups)} groups)')
+
+
+def song_weights(meta, rows):
+    """Every set weighs the same, and within it every song: a large set from one source
+    (one synthesiser, one game's composer) must not decide for the others."""
+    windows, songs = {}, {}
+    for i in rows:
+        windows[meta[i][:2]] = windows.get(meta[i][:2], 0) + 1
+    for song in windows:
+        songs[song[0]] = songs.get(song[0], 0) + 1
+    return np.array([1.0 / windows[meta[i][:2]] / songs[meta[i][0]] for i in rows])
+
+
 def main():
     args = sys.argv[1:]
+    cv = '--cv' in args
+    if cv:
+        args.remove('--cv')
     out = None
     if '--write' in args:
         k = args.index('--write')
@@ -78,12 +112,10 @@ def main():
         raise SystemExit(__doc__)
     names, meta, x = read(args[0])
     prior = np.array([PRIOR.get(n, 0.0) for n in names])
+    if cv:
+        cross_validate(names, meta, x, prior)
     train = [i for i, m in enumerate(meta) if m[3] == 'window' and 'split=held' not in m[2]]
-    windows = {}
-    for i in train:
-        windows[(meta[i][0], meta[i][1])] = windows.get((meta[i][0], meta[i][1]), 0) + 1
-    weight = np.array([1.0 / windows[(meta[i][0], meta[i][1])] for i in train])
-    w = fit(x[train], weight, prior, PENALTY)
+    w = fit(x[train], song_weights(meta, train), prior, PENALTY)
     report(names, meta, x, prior, 'hand-made rule')
     report(names, meta, x, w, 'fitted model')
     print('weights: ' + ', '.join(f'{n} {v:+.3f}' for n, v in zip(names, w)))

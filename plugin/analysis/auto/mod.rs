@@ -265,7 +265,7 @@ impl PhaseProbe {
         Ok(Self { frame_rate: features.frame_rate, curves: phase_curves(&features, novelty) })
     }
 
-    /// The features ([`PHASE_FEATURE_NAMES`]) of beats at `beat_times` (seconds); those
+    /// The features ([`phase_feature_names`]) of beats at `beat_times` (seconds); those
     /// outside the song are left out. `None` for fewer than 8 beats.
     pub fn features(&self, beat_times: &[f64]) -> Option<[f64; phase::FEATURES]> {
         let frames: Vec<usize> = beat_times
@@ -278,11 +278,18 @@ impl PhaseProbe {
     }
 }
 
-/// Names of the beat phase features, in the order of [`PhaseProbe::features`].
-pub const PHASE_FEATURE_NAMES: [&str; phase::FEATURES] = [
-    "full", "bright", "low", "oct0", "oct1", "oct2", "oct3", "oct4", "oct5", "oct6", "oct7", "oct8", "back0", "back1",
-    "back2", "back3", "back4", "back5", "back6", "back7", "back8",
-];
+/// Names of the beat phase features, in the order of [`PhaseProbe::features`]: the three
+/// band log ratios, then per octave `shape`/`contrast` at each position (`o2.shape3`).
+pub fn phase_feature_names() -> Vec<String> {
+    let half = (phase::FEATURES - 3) / spectrum::OCTAVES / 2;
+    let mut names: Vec<String> = ["full", "bright", "low"].map(String::from).to_vec();
+    for o in 0..spectrum::OCTAVES {
+        for kind in ["shape", "contrast"] {
+            names.extend((0..half).map(|k| format!("o{o}.{kind}{k}")));
+        }
+    }
+    names
+}
 
 fn check_params(p: &AutoParams) -> Result<(), AnalysisError> {
     let bad = |name: &'static str, reason: &str| Err(AnalysisError::InvalidParameter { name, reason: reason.into() });

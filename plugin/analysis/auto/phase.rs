@@ -41,27 +41,69 @@ pub struct PhaseCurves {
     pub octaves: [Vec<f32>; OCTAVES],
 }
 
+/// Positions per beat at which each octave's onsets are read.
+const BINS: usize = 16;
+/// Per octave: the shape of its onsets over the beat and the backbeat contrast, half
+/// the bins each (see [`half_beat_features`]).
+const PER_OCTAVE: usize = BINS;
+
 /// Features of [`half_beat_features`]: the log ratios on/halfway of the full band, the
-/// bright flux and the low band, then each octave's log ratio, then each octave's
-/// backbeat contrast.
-pub const FEATURES: usize = 3 + 2 * OCTAVES;
+/// bright flux and the low band, then each octave's shape and contrast.
+pub const FEATURES: usize = 3 + OCTAVES * PER_OCTAVE;
 
 /// What says that `beats`, rather than the positions halfway between them, are the beat.
 /// Every feature changes sign when the beats move by half a period, so a linear model
-/// without intercept judges both phases alike. An octave's backbeat contrast is how much
-/// more its onsets differ between alternate beats than between alternate midpoints: a
-/// snare or clap on 2 and 4 marks the beats that way, hi-hats on every off-beat do not.
+/// without intercept judges both phases alike.
+///
+/// Each beat interval is read at `BINS` positions (the strongest onset within half a bin
+/// of each), and for each octave two rhythm templates are compared with themselves half a
+/// beat later: the shape (the mean onset at each position, `ln(at k) - ln(at k + BINS/2)`
+/// for the first half of the positions: where the kick, the snare and the hi-hats sit
+/// against the beat) and the backbeat contrast (how much alternate beats differ at each
+/// position, a snare or clap on 2 and 4 marking the beats that way, hi-hats on every
+/// off-beat not). The model learns from the development sets which templates mean a
+/// beat (`tools/phase/fit.py`).
 pub fn half_beat_features(curves: &PhaseCurves, beats: &[usize]) -> [f64; FEATURES] {
     let radius = radius(beats);
     let mut out = [0.0; FEATURES];
     out[0] = log_ratio(&curves.full, beats, radius, 0.5);
     out[1] = log_ratio(&curves.bright, beats, radius, 0.5);
     out[2] = log_ratio(&curves.low, beats, radius, 0.5);
-    for (k, octave) in curves.octaves.iter().enumerate() {
-        out[3 + k] = log_ratio(octave, beats, radius, 0.5);
-        out[3 + OCTAVES + k] = backbeat_contrast(octave, beats, radius);
+    let half = BINS / 2;
+    for (o, octave) in curves.octaves.iter().enumerate() {
+        let (mean, parity) = templates(octave, beats);
+        let at = 3 + o * PER_OCTAVE;
+        let shape = |k: usize| (mean[k] + SHAPE_FLOOR).ln();
+        let contrast = |k: usize| (parity[0][k] - parity[1][k]).abs() / (parity[0][k] + parity[1][k] + SHAPE_FLOOR);
+        for k in 0..half {
+            out[at + k] = shape(k) - shape(k + half);
+            out[at + half + k] = contrast(k) - contrast(k + half);
+        }
     }
     out
+}
+
+/// Novelty (unit standard deviation) below which a template's onsets count as silence.
+const SHAPE_FLOOR: f64 = 0.05;
+
+/// The mean onset at each of `BINS` positions over the beat intervals, and the same over
+/// the even and the odd intervals apart.
+fn templates(curve: &[f32], beats: &[usize]) -> ([f64; BINS], [[f64; BINS]; 2]) {
+    let mut sums = [[0f64; BINS]; 2];
+    let mut counts = [0f64; 2];
+    for (j, w) in beats.windows(2).enumerate() {
+        let width = (w[1] - w[0]) as f64 / BINS as f64;
+        let radius = ((width / 2.0).round() as usize).max(1);
+        for (k, sum) in sums[j % 2].iter_mut().enumerate() {
+            let at = w[0] + (k as f64 * width).round() as usize;
+            *sum += f64::from(peak_near(curve, at, radius));
+        }
+        counts[j % 2] += 1.0;
+    }
+    let parity = [0, 1].map(|p| sums[p].map(|s| s / counts[p].max(1.0)));
+    let total = counts[0] + counts[1];
+    let mean = std::array::from_fn(|k| (sums[0][k] + sums[1][k]) / total.max(1.0));
+    (mean, parity)
 }
 
 /// The fraction of a period by which `beats` should move: a third when the music
@@ -96,20 +138,6 @@ fn radius(beats: &[usize]) -> usize {
     let mut intervals: Vec<usize> = beats.windows(2).map(|w| w[1] - w[0]).collect();
     intervals.sort_unstable();
     intervals.get(intervals.len() / 2).map_or(1, |&i| ((i as f64 / 16.0).round() as usize).max(1))
-}
-
-/// Alternate beats' onset energy differs by this share of theirs, less what alternate
-/// midpoints' differs by.
-fn backbeat_contrast(curve: &[f32], beats: &[usize], radius: usize) -> f64 {
-    let mut on = [0f64; 2];
-    let mut between = [0f64; 2];
-    for (j, w) in beats.windows(2).enumerate() {
-        on[j % 2] += f64::from(peak_near(curve, w[0], radius));
-        between[j % 2] += f64::from(peak_near(curve, along(w[0], w[1], 0.5), radius));
-    }
-    let floor = 1e-3 * (beats.len() - 1) as f64;
-    let contrast = |pair: [f64; 2]| (pair[0] - pair[1]).abs() / (pair[0] + pair[1] + floor);
-    contrast(on) - contrast(between)
 }
 
 /// ln(onset energy at `beats` / at the positions `fraction` of the way to the next beat).
