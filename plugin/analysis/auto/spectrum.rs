@@ -76,6 +76,12 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
         chroma: Vec::with_capacity(frames * 12),
     };
     let pitch_class = pitch_classes(size, rate);
+    // The chroma range is one run of bins: only those are read.
+    let chroma_bins = {
+        let first = pitch_class.iter().position(|&c| c < 12).unwrap_or(0);
+        let last = pitch_class.iter().rposition(|&c| c < 12).map_or(0, |l| l + 1);
+        first..last.max(first)
+    };
     let lag = config.flux_lag.max(1);
     // Ring of the last `lag + 1` log-band spectra.
     let mut history = vec![vec![0f32; bands.count]; lag + 1];
@@ -131,18 +137,29 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
             out.low_onset.push(low);
             out.bright_onset.push(bright);
             out.octave_onset.extend_from_slice(&octaves);
-            out.k_power.push(p.iter().zip(&k_gain).map(|(p, g)| p * g).sum());
+            out.k_power.push(weighted_sum(p, &k_gain));
             let mut chroma = [0f32; 12];
-            for (p, &class) in p.iter().zip(&pitch_class) {
-                if class < 12 {
-                    chroma[class as usize] += p;
-                }
+            for (p, &class) in p[chroma_bins.clone()].iter().zip(&pitch_class[chroma_bins.clone()]) {
+                chroma[class as usize] += p;
             }
             out.chroma.extend_from_slice(&chroma);
         }
         frame += pair;
     }
     out
+}
+
+/// Σ a·b in eight lanes (the per-frame loudness sum: one lane would wait on each add).
+fn weighted_sum(a: &[f32], b: &[f32]) -> f32 {
+    let mut lanes = [0f32; 8];
+    let (a_chunks, b_chunks) = (a.chunks_exact(8), b.chunks_exact(8));
+    let tail: f32 = a_chunks.remainder().iter().zip(b_chunks.remainder()).map(|(x, y)| x * y).sum();
+    for (x, y) in a_chunks.zip(b_chunks) {
+        for k in 0..8 {
+            lanes[k] += x[k] * y[k];
+        }
+    }
+    lanes.iter().sum::<f32>() + tail
 }
 
 /// The power-of-two window length nearest to `seconds` at `rate` (at least 64 samples).
@@ -174,8 +191,8 @@ fn hann(size: usize) -> Vec<f32> {
 
 /// Rectangular log-frequency bands over FFT bins.
 struct FilterBank {
-    /// Band of each bin (`usize::MAX` = outside the bank).
-    band_of_bin: Vec<usize>,
+    /// The bins of each band, in order (bands are runs of neighbouring bins).
+    bins: Vec<std::ops::Range<usize>>,
     count: usize,
     /// Bins in each band.
     width: Vec<f32>,
@@ -214,20 +231,22 @@ impl FilterBank {
             }
             *slot = count - 1;
         }
-        let mut width = vec![0f32; count];
-        band_of_bin.iter().filter(|&&b| b != usize::MAX).for_each(|&b| width[b] += 1.0);
-        Self { band_of_bin, count, width, octave, bass_count, low_count }
+        let mut bins = vec![0..0; count];
+        for (k, &band) in band_of_bin.iter().enumerate().filter(|(_, b)| **b != usize::MAX) {
+            if bins[band].is_empty() {
+                bins[band] = k..k;
+            }
+            bins[band].end = k + 1;
+        }
+        let width = bins.iter().map(|r| r.len() as f32).collect();
+        Self { bins, count, width, octave, bass_count, low_count }
     }
 
     /// Log-compressed band magnitudes `ln(1 + sqrt(band power))` of one power spectrum.
     fn log_magnitudes(&self, power: &[f32], out: &mut [f32]) {
-        out.iter_mut().for_each(|v| *v = 0.0);
-        for (p, &band) in power.iter().zip(&self.band_of_bin) {
-            if band != usize::MAX {
-                out[band] += p;
-            }
+        for (v, bins) in out.iter_mut().zip(&self.bins) {
+            *v = power[bins.clone()].iter().sum::<f32>().sqrt().ln_1p();
         }
-        out.iter_mut().for_each(|v| *v = v.sqrt().ln_1p());
     }
 }
 
