@@ -3,7 +3,7 @@
 
     pip install numpy
     python3 tools/devset/grooves.py OUT_DIR [--count-per-style N] [--seed-base S] [--styles a,b]
-    python3 tools/devset/grooves.py /tmp/dev2/grooves            # 141 songs, about 3.5 hours
+    python3 tools/devset/grooves.py OUT_DIR                      # 141 songs, about 3.5 hours
 
 Writes `X.wav` (mono, 16-bit, mostly 44.1 kHz, some 48 kHz and 22.05 kHz, peak -1 dBFS) and
 `X.beats` (one beat per line: seconds TAB beat-in-bar, 1 = downbeat) for every song, and
@@ -65,10 +65,12 @@ import argparse
 import os
 import sys
 import time
-import wave
 import zlib
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from wavfile import write_mono16  # noqa: E402
 
 TAU = 2 * np.pi
 # name, electronic 4/4 dance style (manifest's electronic_44; gets 1.5 N songs)
@@ -777,9 +779,10 @@ class Song:
             notes.append(m)
         return sorted(set(notes))
 
-    def line(self, name, bar, pattern, base, vel=1.0, swing=True, oct_=12):
-        """Plays a bass-line pattern over one bar: R root, F fifth, T third, S seventh, O octave,
-        A approach (a step below the next chord's root), lowercase softer, - holds the note."""
+    def strokes(self, bar, pattern, swing):
+        """The strokes of a one-bar pattern (bars separated by |, one character per step,
+        . a rest, - holds the stroke before): (character, position in beats, length in steps,
+        steps per beat, whether it swings)."""
         chunks = pattern.split('|')
         p = chunks[bar % len(chunks)]
         steps = len(p)
@@ -787,14 +790,19 @@ class Song:
         sw = swing and spb_ in (2, 4)
         i = 0
         while i < steps:
-            ch = p[i]
-            if ch in '.-':
+            if p[i] in '.-':
                 i += 1
                 continue
             j = i + 1
             while j < steps and p[j] == '-':
                 j += 1
-            pos = i / spb_
+            yield p[i], i / spb_, j - i, spb_, sw
+            i = j
+
+    def line(self, name, bar, pattern, base, vel=1.0, swing=True, oct_=12):
+        """Plays a bass-line pattern over one bar: R root, F fifth, T third, S seventh, O octave,
+        A approach (a step below the next chord's root), lowercase softer, - holds the note."""
+        for ch, pos, length, spb_, sw in self.strokes(bar, pattern, swing):
             d = self.chord_deg(bar, pos)
             up = ch.upper()
             if up == 'R':
@@ -811,32 +819,16 @@ class Song:
                 m = self.deg(self.chord_deg(bar + 1, 0), base) - 1
             else:
                 m = self.deg(d, base)
-            gate = (j - i) / spb_ * (0.92 if j - i > 1 else 0.8)
+            gate = length / spb_ * (0.92 if length > 1 else 0.8)
             self.note(name, bar, pos, gate, m, vel * (1.0 if ch.isupper() else 0.7), swing=sw)
-            i = j
 
     def comp(self, name, bar, pattern, low=55, n=3, vel=1.0, gate=0.85, swing=True, extra=(), stack=False):
         """Plays chords on a rhythm pattern (C loud, c soft, - holds)."""
-        chunks = pattern.split('|')
-        p = chunks[bar % len(chunks)]
-        steps = len(p)
-        spb_ = steps / self.bpb
-        sw = swing and spb_ in (2, 4)
-        i = 0
-        while i < steps:
-            ch = p[i]
-            if ch in '.-':
-                i += 1
-                continue
-            j = i + 1
-            while j < steps and p[j] == '-':
-                j += 1
-            pos = i / spb_
+        for ch, pos, length, spb_, sw in self.strokes(bar, pattern, swing):
             # a chord struck just before a chord change (a push) already has the new chord
             d = self.chord_deg(bar, pos + 0.5 / spb_ + 0.01)
-            self.note(name, bar, pos, (j - i) / spb_ * gate, self.chord(d, low, n, extra, stack),
+            self.note(name, bar, pos, length / spb_ * gate, self.chord(d, low, n, extra, stack),
                       vel * (1.0 if ch.isupper() else 0.65), swing=sw)
-            i = j
 
     # --- mixdown
     def render(self):
@@ -1722,15 +1714,6 @@ def make(style, seed):
     return s, audio
 
 
-def write_wav(path, audio, sr):
-    pcm = np.clip(np.round(audio * 32767), -32768, 32767).astype('<i2')
-    with wave.open(path, 'wb') as w:
-        w.setnchannels(1)
-        w.setsampwidth(2)
-        w.setframerate(sr)
-        w.writeframes(pcm.tobytes())
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     ap.add_argument('out')
@@ -1756,7 +1739,7 @@ def main():
             t = time.time()
             s, audio = make(style, seed)
             name = f'{style}_{seed:03d}'
-            write_wav(os.path.join(a.out, name + '.wav'), audio, s.sr)
+            write_mono16(os.path.join(a.out, name + '.wav'), audio, s.sr)
             with open(os.path.join(a.out, name + '.beats'), 'w') as f:
                 for sec, k in s.beats():
                     f.write(f'{sec:.6f}\t{k}\n')

@@ -25,7 +25,7 @@ when a pattern holds a multiple of 4 beats, 3 when a multiple of 3, else 4; beat
 pattern's row 0. Beats before the first sound (-50 dBFS) less one beat, and after the last, are
 dropped.
 
-Writes into OUT (default /tmp/dev2/modules), X = package_filestem (+ _sN for sub-song N > 0):
+Writes into OUT (default dev2/modules in the system's temporary folder), X = package_filestem (+ _sN for sub-song N > 0):
 `X.wav` (mono 16-bit 44.1 kHz, peak -1 dBFS, cut 0.5 s after the last sample above -70 dBFS),
 `X.beats` (`seconds<TAB>beat-in-bar`), `manifest.tsv` (name, package, format, seconds, median
 bpm, R, rows_per_pattern, four_on_floor, split), `checks.tsv` (how each R was chosen and how
@@ -48,7 +48,7 @@ Checks, in checks.tsv: the share of strikes by kick/snare-named instruments (and
 drum-like ones) on beat rows against half-beat rows, and the row phase most of them fall on
 (should be 0); from the audio, the lag (-60..60 ms, 2.5 ms steps) at which the beats meet the
 most spectral flux (should be about 0), that flux over the mean, and the flux below 300 Hz on
-beats over half-beats. With --clicks, `X.click.wav` in DIR (default /tmp/dev2/check): the song
+beats over half-beats. With --clicks, `X.click.wav` in DIR (default dev2/check in the system's temporary folder): the song
 with a click on each beat (higher on beat 1), for the first N songs or the ones named.
 
 Never used, kept aside for judging the project: fb-music-high / frozen-bubble-data,
@@ -63,10 +63,13 @@ import math
 import os
 import re
 import subprocess
+import tempfile
 import sys
-import wave
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from wavfile import write_mono16  # noqa: E402
 
 RATE = 44100
 CHUNK = 16
@@ -76,8 +79,8 @@ MAX_JUMPS = 0.04
 MAX_WILD = 4
 MAX_BROKEN = 0.10
 CANDIDATE_R = (2, 3, 4, 6, 8, 12, 16)
-OUT = '/tmp/dev2/modules'
-CHECK = '/tmp/dev2/check'
+OUT = os.path.join(tempfile.gettempdir(), 'dev2', 'modules')
+CHECK = os.path.join(tempfile.gettempdir(), 'dev2', 'check')
 
 PACKAGES = [
     'ironseed-data', 'pingus-data', 'tecnoballz-data', 'pekka-kana-2-data', 'heroes-sound-tracks',
@@ -436,15 +439,6 @@ def owner(path):
     return os.path.basename(os.path.dirname(os.path.abspath(path)))
 
 
-def write_wav(path, audio):
-    pcm = np.clip(np.round(audio * 32767), -32768, 32767).astype('<i2')
-    with wave.open(path, 'wb') as w:
-        w.setnchannels(1)
-        w.setsampwidth(2)
-        w.setframerate(RATE)
-        w.writeframes(pcm.tobytes())
-
-
 def write_clicks(path, audio, beats):
     mix = audio * 0.7
     t = np.arange(int(0.03 * RATE)) / RATE
@@ -454,7 +448,7 @@ def write_clicks(path, audio, beats):
         b = min(len(mix), a + len(click))
         if a < b:
             mix[a:b] += click[:b - a]
-    write_wav(path, mix / max(1.0, float(np.abs(mix).max()) / 0.95))
+    write_mono16(path, mix / max(1.0, float(np.abs(mix).max()) / 0.95), RATE)
 
 
 def safe(text):
@@ -615,7 +609,7 @@ def main(argv):
                     continue
                 taken_audio[pcm_digest] = name
                 names.add(name)
-                write_wav(os.path.join(out, name + '.wav'), got['audio'])
+                write_mono16(os.path.join(out, name + '.wav'), got['audio'], RATE)
                 with open(os.path.join(out, name + '.beats'), 'w') as f:
                     for seconds, in_bar in got['beats']:
                         f.write(f'{seconds:.6f}\t{in_bar}\n')

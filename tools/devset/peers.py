@@ -7,7 +7,7 @@
     pip install essentia mir_eval cython mido scipy wheel setuptools
     git clone --recursive CPJKU/madmom (its git repository; models submodule CPJKU/madmom_models)
     pip install --no-build-isolation ./madmom     # tested: madmom 27f032e, models 7e3dc1b
-    python3 tools/devset/peers.py [--per-package N] [--list] [OUT_DIR]     # OUT_DIR: /tmp/dev2
+    python3 tools/devset/peers.py [--per-package N] [--list] [OUT_DIR]     # default: dev2 in the temporary folder
 
 Takes the music (OGG/Opus) shipped in the Debian game packages of PACKAGES, keeps the files of
 30 s to 6 min (less exact copies of a file met before, in any package, and SKIP_FILES: other
@@ -38,6 +38,7 @@ import hashlib
 import json
 import os
 import subprocess
+import tempfile
 import sys
 import wave
 
@@ -236,7 +237,7 @@ def main(argv):
             list_only = True
         else:
             args.append(a)
-    out_dir = args[0] if args else '/tmp/dev2'
+    out_dir = args[0] if args else os.path.join(tempfile.gettempdir(), 'dev2')
     seen = set()
     lists = [[(p, f) for f in choose(package_files(p, seen), per_package)] for p in PACKAGES]
     # Round robin over the packages, so that a run cut short still covers every package.
