@@ -25,7 +25,7 @@ mod kweight;
 mod level;
 mod loudness;
 mod meter;
-mod phase;
+pub(crate) mod phase;
 mod phase_weights;
 mod sections;
 mod slips;
@@ -40,6 +40,7 @@ use serde::{Deserialize, Serialize};
 use crate::analysis::{AnalysisError, AnalysisSettings, Beat, BeatMap, Tempo, TempoCandidate};
 use crate::audio::Audio;
 use phase::PhaseCurves;
+pub(crate) use spectrum::OCTAVES;
 
 /// Constants of the default algorithm. None of them is a per-song setting: the
 /// defaults are meant for every song.

@@ -41,95 +41,193 @@ pub struct PhaseCurves {
     pub octaves: [Vec<f32>; OCTAVES],
 }
 
+/// Curves of [`OnsetCurves`]: the full band, the bright flux, the low band, then each octave.
+pub(crate) const CURVES: usize = 3 + OCTAVES;
+
+/// Onset curves the phase evidence reads: the whole song's ([`PhaseCurves`]) or the
+/// recent frames of a stream (the live tracker's).
+pub(crate) trait OnsetCurves {
+    /// The strongest value of curve `curve` (see [`CURVES`]) within `radius` frames of
+    /// frame `at`; frames outside the curve count as 0.
+    fn peak(&self, curve: usize, at: usize, radius: usize) -> f32;
+}
+
+impl OnsetCurves for PhaseCurves {
+    fn peak(&self, curve: usize, at: usize, radius: usize) -> f32 {
+        let curve = match curve {
+            0 => &self.full,
+            1 => &self.bright,
+            2 => &self.low,
+            octave => &self.octaves[octave - 3],
+        };
+        peak_near(curve, at, radius)
+    }
+}
+
 /// Positions per beat at which each octave's onsets are read.
 const BINS: usize = 16;
 /// Per octave: the shape of its onsets over the beat and the backbeat contrast, half
-/// the bins each (see [`half_beat_features`]).
+/// the bins each (see [`PhaseEvidence::features`]).
 const PER_OCTAVE: usize = BINS;
 
 /// Features of [`half_beat_features`]: the log ratios on/halfway of the full band, the
 /// bright flux and the low band, then each octave's shape and contrast.
 pub const FEATURES: usize = 3 + OCTAVES * PER_OCTAVE;
 
-/// What says that `beats`, rather than the positions halfway between them, are the beat.
-/// Every feature changes sign when the beats move by half a period, so a linear model
-/// without intercept judges both phases alike.
-///
-/// Each beat interval is read at `BINS` positions (the strongest onset within half a bin
-/// of each), and for each octave two rhythm templates are compared with themselves half a
-/// beat later: the shape (the mean onset at each position, `ln(at k) - ln(at k + BINS/2)`
-/// for the first half of the positions: where the kick, the snare and the hi-hats sit
-/// against the beat) and the backbeat contrast (how much alternate beats differ at each
-/// position, a snare or clap on 2 and 4 marking the beats that way, hi-hats on every
-/// off-beat not). The model learns from the development sets which templates mean a
-/// beat (`tools/phase/fit.py`).
-pub fn half_beat_features(curves: &PhaseCurves, beats: &[usize]) -> [f64; FEATURES] {
-    let radius = radius(beats);
-    let mut out = [0.0; FEATURES];
-    out[0] = log_ratio(&curves.full, beats, radius, 0.5);
-    out[1] = log_ratio(&curves.bright, beats, radius, 0.5);
-    out[2] = log_ratio(&curves.low, beats, radius, 0.5);
-    let half = BINS / 2;
-    for (o, octave) in curves.octaves.iter().enumerate() {
-        let (mean, parity) = templates(octave, beats);
-        let at = 3 + o * PER_OCTAVE;
-        let shape = |k: usize| (mean[k] + SHAPE_FLOOR).ln();
-        let contrast = |k: usize| (parity[0][k] - parity[1][k]).abs() / (parity[0][k] + parity[1][k] + SHAPE_FLOOR);
-        for k in 0..half {
-            out[at + k] = shape(k) - shape(k + half);
-            out[at + half + k] = contrast(k) - contrast(k + half);
+/// Positions per beat interval at which the three band curves are read: sixths, so that
+/// the halfway and the swung (a third, two thirds) positions are among them, and moving
+/// the beats by half a period maps them onto each other.
+const SIXTHS: usize = 6;
+const HALFWAY: usize = SIXTHS / 2;
+
+/// The onset energy at and between the beats, summed over beat intervals: what the
+/// phase decision ([`PhaseEvidence::shift`]) reads. The whole song's beats give it at
+/// once ([`best_shift`]); the live tracker adds each beat as it is heard and fades the
+/// older ones.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct PhaseEvidence {
+    /// Per band curve (full, bright, low): the onset energy `k` sixths of the way from
+    /// each beat to the next.
+    bands: [[f64; SIXTHS]; 3],
+    /// Beat intervals added (faded like the sums).
+    intervals: f64,
+    /// Per octave, for the even and the odd intervals: the onset at each of `BINS`
+    /// positions.
+    templates: [[[f64; BINS]; 2]; OCTAVES],
+    /// Even and odd intervals added.
+    parity_intervals: [f64; 2],
+}
+
+impl PhaseEvidence {
+    /// Adds the beat interval `start..end` of `curves`, the band curves read within
+    /// `radius` frames of each position; `parity` tells even intervals from odd ones.
+    pub fn add(&mut self, curves: &impl OnsetCurves, start: usize, end: usize, radius: usize, parity: usize) {
+        for (curve, sums) in self.bands.iter_mut().enumerate() {
+            for (k, sum) in sums.iter_mut().enumerate() {
+                *sum += f64::from(curves.peak(curve, along(start, end, k as f64 / SIXTHS as f64), radius));
+            }
+        }
+        self.intervals += 1.0;
+        let width = (end - start) as f64 / BINS as f64;
+        let bin_radius = ((width / 2.0).round() as usize).max(1);
+        for (o, template) in self.templates.iter_mut().enumerate() {
+            for (k, sum) in template[parity % 2].iter_mut().enumerate() {
+                let at = start + (k as f64 * width).round() as usize;
+                *sum += f64::from(curves.peak(3 + o, at, bin_radius));
+            }
+        }
+        self.parity_intervals[parity % 2] += 1.0;
+    }
+
+    /// Scales everything added so far by `factor` (a fading memory).
+    pub fn fade(&mut self, factor: f64) {
+        self.bands.iter_mut().flatten().for_each(|s| *s *= factor);
+        self.templates.iter_mut().flatten().flatten().for_each(|s| *s *= factor);
+        self.intervals *= factor;
+        self.parity_intervals.iter_mut().for_each(|s| *s *= factor);
+    }
+
+    /// The evidence of the beats moved by half a period: what was halfway is on the beat.
+    pub fn move_half(&mut self) {
+        for sums in &mut self.bands {
+            sums.rotate_left(HALFWAY);
+        }
+        for template in self.templates.iter_mut().flatten() {
+            template.rotate_left(BINS / 2);
         }
     }
-    out
+
+    /// ln(onset energy at the beats / `sixth` sixths of the way to the next) in band
+    /// curve `curve`.
+    fn log_ratio(&self, curve: usize, sixth: usize) -> f64 {
+        // A small floor keeps a silent band from deciding alone.
+        let floor = 1e-3 * self.intervals;
+        ((self.bands[curve][0] + floor) / (self.bands[curve][sixth] + floor)).ln()
+    }
+
+    /// What says that the beats, rather than the positions halfway between them, are the
+    /// beat. Every feature changes sign when the beats move by half a period, so a linear
+    /// model without intercept judges both phases alike.
+    ///
+    /// Each beat interval is read at `BINS` positions (the strongest onset within half a
+    /// bin of each), and for each octave two rhythm templates are compared with themselves
+    /// half a beat later: the shape (the mean onset at each position, `ln(at k) - ln(at k
+    /// + BINS/2)` for the first half of the positions: where the kick, the snare and the
+    /// hi-hats sit against the beat) and the backbeat contrast (how much alternate beats
+    /// differ at each position, a snare or clap on 2 and 4 marking the beats that way,
+    /// hi-hats on every off-beat not). The model learns from the development sets which
+    /// templates mean a beat (`tools/phase/fit.py`).
+    pub fn features(&self) -> [f64; FEATURES] {
+        let mut out = [0.0; FEATURES];
+        for (curve, slot) in out.iter_mut().take(3).enumerate() {
+            *slot = self.log_ratio(curve, HALFWAY);
+        }
+        let half = BINS / 2;
+        let total = self.parity_intervals[0] + self.parity_intervals[1];
+        for (o, sums) in self.templates.iter().enumerate() {
+            let parity = [0, 1].map(|p| sums[p].map(|s| s / self.parity_intervals[p].max(1e-9)));
+            let mean: [f64; BINS] = std::array::from_fn(|k| (sums[0][k] + sums[1][k]) / total.max(1e-9));
+            let at = 3 + o * PER_OCTAVE;
+            let shape = |k: usize| (mean[k] + SHAPE_FLOOR).ln();
+            let contrast = |k: usize| (parity[0][k] - parity[1][k]).abs() / (parity[0][k] + parity[1][k] + SHAPE_FLOOR);
+            for k in 0..half {
+                out[at + k] = shape(k) - shape(k + half);
+                out[at + half + k] = contrast(k) - contrast(k + half);
+            }
+        }
+        out
+    }
+
+    /// The fraction of a period by which the beats should move: a third when `swing` is
+    /// checked, the music swings and the beats sit on its off-beats, a half when the model
+    /// ([`phase_weights::WEIGHTS`]) scores the beats below `-margin` (the positions
+    /// halfway between them carry the beat), none otherwise.
+    pub fn shift(&self, margin: f64, swing: bool) -> Option<f64> {
+        // Positive where the beats carry more onset energy than the positions `sixth`
+        // sixths of the way to the next beat.
+        let evidence =
+            |sixth: usize| (self.log_ratio(0, sixth) + self.log_ratio(1, sixth)) / 2.0 + self.log_ratio(2, sixth);
+        let half = evidence(HALFWAY);
+        let (third, two_thirds) = (evidence(SIXTHS / 3), evidence(2 * SIXTHS / 3));
+        let swung = third.min(two_thirds);
+        if swing && swung < half - SWING_MARGIN && swung < SWUNG_OFF_BEAT {
+            return (third < two_thirds).then_some(1.0 / 3.0);
+        }
+        (self.score() < -margin).then_some(0.5)
+    }
+
+    /// The model's score of the beats: positive where they are the beat.
+    pub fn score(&self) -> f64 {
+        self.features().iter().zip(phase_weights::WEIGHTS).map(|(x, w)| x * w).sum()
+    }
 }
 
 /// Novelty (unit standard deviation) below which a template's onsets count as silence.
 const SHAPE_FLOOR: f64 = 0.05;
 
-/// The mean onset at each of `BINS` positions over the beat intervals, and the same over
-/// the even and the odd intervals apart.
-fn templates(curve: &[f32], beats: &[usize]) -> ([f64; BINS], [[f64; BINS]; 2]) {
-    let mut sums = [[0f64; BINS]; 2];
-    let mut counts = [0f64; 2];
+/// The evidence of `beats`, every interval once, the band curves read within a
+/// sixteenth of the median beat interval.
+fn song_evidence(curves: &PhaseCurves, beats: &[usize]) -> PhaseEvidence {
+    let radius = radius(beats);
+    let mut evidence = PhaseEvidence::default();
     for (j, w) in beats.windows(2).enumerate() {
-        let width = (w[1] - w[0]) as f64 / BINS as f64;
-        let radius = ((width / 2.0).round() as usize).max(1);
-        for (k, sum) in sums[j % 2].iter_mut().enumerate() {
-            let at = w[0] + (k as f64 * width).round() as usize;
-            *sum += f64::from(peak_near(curve, at, radius));
-        }
-        counts[j % 2] += 1.0;
+        evidence.add(curves, w[0], w[1], radius, j);
     }
-    let parity = [0, 1].map(|p| sums[p].map(|s| s / counts[p].max(1.0)));
-    let total = counts[0] + counts[1];
-    let mean = std::array::from_fn(|k| (sums[0][k] + sums[1][k]) / total.max(1.0));
-    (mean, parity)
+    evidence
 }
 
-/// The fraction of a period by which `beats` should move: a third when the music
-/// swings and the beats sit on its off-beats, a half when the model
-/// ([`phase_weights::WEIGHTS`]) says the positions halfway between the beats carry the
-/// beat, none otherwise.
+/// The phase features ([`PhaseEvidence::features`]) of `beats` in a song.
+pub fn half_beat_features(curves: &PhaseCurves, beats: &[usize]) -> [f64; FEATURES] {
+    song_evidence(curves, beats).features()
+}
+
+/// The fraction of a period by which `beats` should move ([`PhaseEvidence::shift`]);
+/// none for fewer than 8 beats.
 pub fn best_shift(curves: &PhaseCurves, beats: &[usize]) -> Option<f64> {
     if beats.len() < 8 {
         return None;
     }
-    let radius = radius(beats);
-    // Positive where the tracked beats carry more onset energy than the positions
-    // `fraction` of the way to the next beat.
-    let evidence = |fraction: f64| {
-        let log_ratio = |curve: &[f32]| log_ratio(curve, beats, radius, fraction);
-        (log_ratio(&curves.full) + log_ratio(&curves.bright)) / 2.0 + log_ratio(&curves.low)
-    };
-    let half = evidence(0.5);
-    let (third, two_thirds) = (evidence(1.0 / 3.0), evidence(2.0 / 3.0));
-    let swung = third.min(two_thirds);
-    if swung < half - SWING_MARGIN && swung < SWUNG_OFF_BEAT {
-        return (third < two_thirds).then_some(1.0 / 3.0);
-    }
-    let features = half_beat_features(curves, beats);
-    let score: f64 = features.iter().zip(phase_weights::WEIGHTS).map(|(x, w)| x * w).sum();
-    (score < 0.0).then_some(0.5)
+    song_evidence(curves, beats).shift(0.0, true)
 }
 
 /// The onset energy at a position is the strongest value within a sixteenth of the
@@ -138,18 +236,6 @@ fn radius(beats: &[usize]) -> usize {
     let mut intervals: Vec<usize> = beats.windows(2).map(|w| w[1] - w[0]).collect();
     intervals.sort_unstable();
     intervals.get(intervals.len() / 2).map_or(1, |&i| ((i as f64 / 16.0).round() as usize).max(1))
-}
-
-/// ln(onset energy at `beats` / at the positions `fraction` of the way to the next beat).
-fn log_ratio(curve: &[f32], beats: &[usize], radius: usize, fraction: f64) -> f64 {
-    let (mut on, mut between) = (0f64, 0f64);
-    for w in beats.windows(2) {
-        on += f64::from(peak_near(curve, w[0], radius));
-        between += f64::from(peak_near(curve, along(w[0], w[1], fraction), radius));
-    }
-    // A small floor keeps a silent band from deciding alone.
-    let floor = 1e-3 * (beats.len() - 1) as f64;
-    ((on + floor) / (between + floor)).ln()
 }
 
 /// The frame `fraction` of the way from beat `a` to beat `b`.

@@ -2,13 +2,13 @@
 //! again every fraction of a second on the last few seconds of the onset curve at the current
 //! period. The best-scoring beat chain ending in the window's last period gives the last beat,
 //! and that beat and the period the grid the next beats are predicted on. Continuity: a window
-//! whose beats fall near the off-beat of those already announced replaces them only when its
-//! chain scores clearly more than theirs, so the announced beats do not flicker between the
-//! beat and the off-beat.
+//! whose beats fall near the off-beat of those already announced does not replace them (the
+//! phase check, `phase.rs`, decides between the beat and the off-beat), so the announced beats
+//! do not flicker between the two when the off-beat is loud.
 
 use crate::analysis::auto::smooth;
 
-/// Phase jumps of at least this share of a period (to about the off-beat) need the margin.
+/// Phase jumps of at least this share of a period (to about the off-beat) are not taken.
 const OFF_BEAT_ZONE: f64 = 0.4;
 
 /// The grid the next beats are predicted on.
@@ -17,12 +17,10 @@ pub(super) struct WindowGrid {
     tightness: f32,
     /// Phase differences up to this share of a period count as agreeing.
     tolerance: f64,
-    /// A phase near the off-beat must score this many times the announced phase's chain.
-    margin: f32,
     /// A beat of the grid (frame, fractional) and its period (frames).
     grid: Option<(f64, f64)>,
-    /// Half a period added to every window's beats (the half-beat phase check's verdict).
-    offset: bool,
+    /// The share of a period added to every window's beats (the phase check's verdicts).
+    offset: f64,
     cumulative: Vec<f32>,
 }
 
@@ -32,8 +30,8 @@ fn wrap(x: f64) -> f64 {
 }
 
 impl WindowGrid {
-    pub fn new(tightness: f32, tolerance: f64, margin: f32) -> Self {
-        Self { tightness, tolerance, margin, grid: None, offset: false, cumulative: Vec::new() }
+    pub fn new(tightness: f32, tolerance: f64) -> Self {
+        Self { tightness, tolerance, grid: None, offset: 0.0, cumulative: Vec::new() }
     }
 
     /// Forgets the grid (a silence): the next window decides alone.
@@ -50,7 +48,7 @@ impl WindowGrid {
         }
         let last = self.last_beat(onset, period)?;
         let start = newest as f64 - (onset.len() - 1) as f64;
-        let shift = if self.offset { 0.5 * period } else { 0.0 };
+        let shift = self.offset * period;
         let beat = start + last as f64 + shift;
         let Some(reference) = reference else {
             self.grid = Some((beat, period));
@@ -65,19 +63,10 @@ impl WindowGrid {
             self.grid = Some((beat, period));
             return Some(difference);
         }
-        // The announced phase's chain: its best score near its own last beat in the window.
-        let window = self.cumulative.len() as f64;
-        let own = reference - shift - start;
-        let own = own + ((window - period - own) / period).ceil() * period;
-        let reach = (self.tolerance * period).ceil();
-        let (lo, hi) = ((own - reach).max(0.0) as usize, ((own + reach) as usize).min(self.cumulative.len() - 1));
-        let own_score = self.cumulative[lo.min(hi)..=hi].iter().copied().fold(0f32, f32::max);
-        if self.cumulative[last] < self.margin * own_score {
-            self.grid = Some((reference, period));
-            return None;
-        }
-        self.grid = Some((beat, period));
-        Some(difference)
+        // About half a period away: whether the beat or the off-beat is the beat is the phase
+        // check's to say (a window that follows the loudest onsets jumps to a loud off-beat).
+        self.grid = Some((reference, period));
+        None
     }
 
     /// The window frame of the last beat of the best beat chain through `onset` at `period`:
@@ -107,11 +96,12 @@ impl WindowGrid {
         (cumulative[last] > 0.0).then_some(last)
     }
 
-    /// The half-beat check moved the beats: every grid from now on is half a period later.
-    pub fn move_half(&mut self) {
-        self.offset = !self.offset;
+    /// The phase check moved the beats by `fraction` of a period: every grid from now on is
+    /// that much later.
+    pub fn move_by(&mut self, fraction: f64) {
+        self.offset = (self.offset + fraction).fract();
         if let Some((beat, period)) = self.grid.as_mut() {
-            *beat += 0.5 * *period;
+            *beat += fraction * *period;
         }
     }
 
@@ -133,7 +123,7 @@ mod tests {
 
     #[test]
     fn the_next_beat_falls_on_the_pulse_train() {
-        let mut grid = WindowGrid::new(800.0, 0.1, 1.5);
+        let mut grid = WindowGrid::new(800.0, 0.1);
         // Pulses at frames 10, 60, …, 760 of 800 (newest frame 799).
         grid.update(&pulses(50, 10, 800), 799, 50.0, None);
         let (next, period) = grid.next_at_or_after(800.0).unwrap();
@@ -142,19 +132,22 @@ mod tests {
     }
 
     #[test]
-    fn the_off_beat_must_score_clearly_more() {
-        let mut grid = WindowGrid::new(800.0, 0.1, 1.5);
-        // The last announced beat at frame 760 (phase 10). The window's pulses at phase 35 are
-        // stronger, but not 1.5 times as strong as those at phase 10: the phase is kept.
-        let onset: Vec<f32> =
-            (0..800).map(|k| [0.0, 1.0, 1.2][usize::from(k % 50 == 10) + 2 * usize::from(k % 50 == 35)]).collect();
-        grid.update(&onset, 799, 50.0, Some(760.0));
+    fn the_off_beat_is_left_to_the_phase_check() {
+        let mut grid = WindowGrid::new(800.0, 0.1);
+        // The last announced beat at frame 760 (phase 10); the window's pulses at phase 35, half
+        // a period on: the announced phase is kept.
+        assert_eq!(grid.update(&pulses(50, 35, 800), 799, 50.0, Some(760.0)), None);
         let (next, _) = grid.next_at_or_after(800.0).unwrap();
         assert!((next - 810.0).abs() < 1e-9, "{next}");
-        // With nothing at phase 10 the window's phase is taken, half a period on.
-        let moved = grid.update(&pulses(50, 35, 800), 799, 50.0, Some(760.0)).unwrap();
-        assert!((moved.abs() - 0.5).abs() < 0.05, "{moved}");
+        // A quarter of a period on (a tempo change, a drift): the window's phase is taken.
+        let moved = grid.update(&pulses(50, 22, 800), 799, 50.0, Some(760.0)).unwrap();
+        assert!((moved - 0.24).abs() < 0.03, "{moved}");
         let (next, _) = grid.next_at_or_after(800.0).unwrap();
-        assert!((next - 835.0).abs() < 1.5, "{next}");
+        assert!((next - 822.0).abs() < 1.5, "{next}");
+        // Once the phase check has moved the beats by half a period, every window is read so.
+        grid.move_by(0.5);
+        assert_eq!(grid.update(&pulses(50, 22, 800), 799, 50.0, Some(847.0)), None);
+        let (next, _) = grid.next_at_or_after(800.0).unwrap();
+        assert!((next - 847.0).abs() < 1.5, "{next}");
     }
 }

@@ -45,7 +45,7 @@ use loudness::Loudness;
 use meter::Meter;
 use novelty::Novelty;
 use onset::OnsetStream;
-use phase::PhaseCheck;
+use phase::{PhaseCheck, PhaseSetup};
 use tempo::{TempoSetup, TempoTracker};
 
 /// How many announced beats [`LiveTracker::beat_at`] interpolates between.
@@ -107,9 +107,6 @@ pub struct LiveParams {
     pub tightness: f32,
     /// A window's phase within this share of a period of the announced beats' agrees with them.
     pub phase_tolerance: f64,
-    /// A window's phase near the announced beats' off-beat (0.4 period or more away)
-    /// must score this many times the announced phase's beat chain to replace it.
-    pub phase_jump_margin: f32,
     /// A beat is announced when it is predicted within this many seconds.
     pub lead_seconds: f64,
     /// Momentary loudness below which the stream is silent, LUFS.
@@ -122,7 +119,8 @@ pub struct LiveParams {
     pub phase_memory_beats: f64,
     /// Beats measured before the phase check may move the beats (and again after a move).
     pub phase_min_beats: u32,
-    /// The phase check moves the beats when the on-beat log ratio is below minus this.
+    /// The phase check moves the beats by half a period when the phase model scores them below
+    /// minus this (`auto::phase`).
     pub phase_margin: f64,
     /// Beats over which the bar accents fade to 1/e.
     pub meter_memory_beats: f64,
@@ -162,14 +160,13 @@ impl Default for LiveParams {
             retrack_hop_seconds: 0.5,
             tightness: offline.tightness,
             phase_tolerance: 0.1,
-            phase_jump_margin: 1.5,
             lead_seconds: 0.08,
             silence_lufs: -60.0,
             silence_seconds: 1.0,
             level_step_lu: offline.level_step_lu,
-            phase_memory_beats: 32.0,
-            phase_min_beats: 8,
-            phase_margin: 0.1,
+            phase_memory_beats: 64.0,
+            phase_min_beats: 16,
+            phase_margin: 1.0,
             meter_memory_beats: 16.0,
             triple_meter_bias: f64::from(offline.triple_meter_bias),
         }
@@ -279,11 +276,18 @@ impl LiveTracker {
             onset,
             novelty: Novelty::new(frames(params.mean_seconds) as usize, params.rms_seconds * fps, params.onset_floor),
             tempo,
-            grid: WindowGrid::new(params.tightness, params.phase_tolerance, params.phase_jump_margin),
+            grid: WindowGrid::new(params.tightness, params.phase_tolerance),
             frames: 0,
             loudness: Loudness::new(frames(0.4) as usize, frames(0.1) as usize),
             meter: Meter::new(params.meter_memory_beats, params.triple_meter_bias),
-            phase: PhaseCheck::new(params.phase_memory_beats, params.phase_min_beats, params.phase_margin),
+            phase: PhaseCheck::new(&PhaseSetup {
+                memory_beats: params.phase_memory_beats,
+                min_beats: params.phase_min_beats,
+                margin: params.phase_margin,
+                mean_frames: frames(params.mean_seconds) as usize,
+                rms_frames: params.rms_seconds * fps,
+                floor: params.onset_floor,
+            }),
             heard: 0,
             quiet: 0,
             locked: false,
@@ -363,13 +367,13 @@ impl LiveTracker {
         }
         self.loudness.push(frame.k_power);
         self.meter.push_frame(n, frame.low);
-        self.phase.push_frame(n, frame.flux, frame.low, frame.bright);
-        if self.phase.take_verdict()
+        self.phase.push_frame(n, onset, &frame);
+        if let Some(fraction) = self.phase.take_verdict()
             && let (Some(anchor), Some(period)) = (self.anchor.as_mut(), self.tempo.period())
         {
-            // On the off-beat: the next beat is expected half a period later than it was.
-            anchor.frame += 0.5 * period;
-            self.grid.move_half();
+            // On the off-beat: the next beat is expected that much later than it was.
+            anchor.frame += fraction * period;
+            self.grid.move_by(fraction);
         }
 
         if self.loudness.momentary() > self.params.silence_lufs {
@@ -439,7 +443,7 @@ impl LiveTracker {
             self.recent.pop_front();
         }
         self.meter.add_beat(frame.round() as u64, index);
-        self.phase.add_beat(frame.round() as u64, period);
+        self.phase.add_beat(frame.round() as u64, period, index);
         let (bar_position, beats_per_bar) = self.meter.position(index);
         Some(LiveBeat {
             time,

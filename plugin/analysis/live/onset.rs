@@ -1,7 +1,7 @@
 //! The streaming onset-strength front end: a Hann-windowed FFT every hop of the samples
 //! delivered so far, the log-magnitude spectral flux on a log-frequency filterbank (as the
-//! offline `auto` front end computes it), the flux of the low band (kick and bass), and the
-//! frame's K-weighted power for loudness.
+//! offline `auto` front end computes it), the flux of the low band (kick and bass) and of each
+//! octave, and the frame's K-weighted power for loudness.
 
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -11,6 +11,7 @@ use rustfft::{Fft, FftPlanner};
 
 use super::LiveParams;
 use super::kweight::KWeighting;
+use crate::analysis::auto::OCTAVES;
 
 /// What one frame of the stream yields.
 #[derive(Clone, Copy, Debug, Default)]
@@ -22,6 +23,9 @@ pub(super) struct OnsetFrame {
     /// The flux with each band's rise weighted by the bins it spans (as a linear-frequency flux
     /// weighs it): the noise of snares and cymbals dominates it.
     pub bright: f32,
+    /// The flux of each octave from `LiveParams::min_hz` up (the last takes every band above
+    /// it), as the offline front end splits it.
+    pub octaves: [f32; OCTAVES],
     /// Mean square of the K-weighted signal in the frame (BS.1770 weighting).
     pub k_power: f32,
 }
@@ -44,6 +48,8 @@ pub(super) struct OnsetStream {
     bands: Vec<(usize, usize)>,
     /// Bands below `low_hz`.
     low_bands: usize,
+    /// The octave each band starts in.
+    octave: Vec<usize>,
     /// Squared K-weighting gain per bin, normalised so the sum is the mean square.
     k_gain: Vec<f32>,
     /// The last `lag + 1` log-band spectra, frame `k` at `k % (lag + 1)`.
@@ -66,7 +72,7 @@ impl OnsetStream {
                 (kw.power_gain(k as f64 * rate / size as f64) * side / (size as f64 * window_energy)) as f32
             })
             .collect();
-        let (bands, low_bands) = log_bands(size, rate, params);
+        let LogBands { bands, low_bands, octave } = log_bands(size, rate, params);
         let fft = FftPlanner::<f32>::new().plan_fft_forward(size);
         let scratch = vec![Complex::default(); fft.get_inplace_scratch_len()];
         let lag = params.flux_lag.max(1);
@@ -82,6 +88,7 @@ impl OnsetStream {
             history: vec![vec![0.0; bands.len()]; lag + 1],
             bands,
             low_bands,
+            octave,
             k_gain,
             frames: 0,
         }
@@ -131,6 +138,7 @@ impl OnsetStream {
             *value = power.sqrt().ln_1p();
         }
         let (mut flux, mut low, mut bright) = (0f32, 0f32, 0f32);
+        let mut octaves = [0f32; OCTAVES];
         if self.frames >= lag {
             for (b, ((now, then), &(start, end))) in
                 spectrum.iter().zip(&self.history[before]).zip(&self.bands).enumerate()
@@ -138,6 +146,7 @@ impl OnsetStream {
                 let rise = (now - then).max(0.0);
                 flux += rise;
                 bright += rise * (end - start) as f32;
+                octaves[self.octave[b]] += rise;
                 if b < self.low_bands {
                     low += rise;
                 }
@@ -145,7 +154,7 @@ impl OnsetStream {
         }
         self.history[slot] = spectrum;
         self.frames += 1;
-        OnsetFrame { flux, low, bright, k_power }
+        OnsetFrame { flux, low, bright, octaves, k_power }
     }
 }
 
@@ -159,13 +168,21 @@ fn window_size(rate: f64, seconds: f64) -> usize {
     1usize << (rate * seconds).max(64.0).log2().round() as u32
 }
 
-/// Contiguous bin ranges of `bands_per_octave` bands from `min_hz` to `max_hz` (bands
-/// narrower than a bin merge), and how many of them lie below `low_hz`.
-fn log_bands(size: usize, rate: f64, params: &LiveParams) -> (Vec<(usize, usize)>, usize) {
+/// The filterbank of the flux.
+struct LogBands {
+    /// Contiguous FFT bin ranges, `start..end`.
+    bands: Vec<(usize, usize)>,
+    /// How many of them lie below `low_hz`.
+    low_bands: usize,
+    /// The octave above `min_hz` each starts in, at most `OCTAVES - 1`.
+    octave: Vec<usize>,
+}
+
+/// `bands_per_octave` bands from `min_hz` to `max_hz` (bands narrower than a bin merge).
+fn log_bands(size: usize, rate: f64, params: &LiveParams) -> LogBands {
     let bin_hz = rate / size as f64;
     let top = params.max_hz.min(rate / 2.0);
-    let mut bands: Vec<(usize, usize)> = Vec::new();
-    let mut low_bands = 0;
+    let mut out = LogBands { bands: Vec::new(), low_bands: 0, octave: Vec::new() };
     let mut current = None;
     for k in 1..=size / 2 {
         let f = k as f64 * bin_hz;
@@ -173,18 +190,19 @@ fn log_bands(size: usize, rate: f64, params: &LiveParams) -> (Vec<(usize, usize)
             continue;
         }
         let band = (params.bands_per_octave * (f / params.min_hz).log2()).floor() as i64;
-        match bands.last_mut() {
+        match out.bands.last_mut() {
             Some(last) if current == Some(band) => last.1 = k + 1,
             _ => {
                 current = Some(band);
-                bands.push((k, k + 1));
+                out.bands.push((k, k + 1));
+                out.octave.push(((f / params.min_hz).log2().floor() as usize).min(OCTAVES - 1));
                 if f < params.low_hz {
-                    low_bands = bands.len();
+                    out.low_bands = out.bands.len();
                 }
             }
         }
     }
-    (bands, low_bands)
+    out
 }
 
 #[cfg(test)]
@@ -216,9 +234,10 @@ mod tests {
 
     #[test]
     fn the_bands_cover_the_range_without_gaps() {
-        let (bands, low) = log_bands(2048, 44_100.0, &LiveParams::default());
+        let LogBands { bands, low_bands, octave } = log_bands(2048, 44_100.0, &LiveParams::default());
         assert!(bands.windows(2).all(|w| w[0].1 == w[1].0));
-        assert!(low >= 1 && low < bands.len());
+        assert!(low_bands >= 1 && low_bands < bands.len());
         assert!(bands.len() > 40, "{}", bands.len());
+        assert!(octave.windows(2).all(|w| w[0] <= w[1]) && octave[bands.len() - 1] == OCTAVES - 1);
     }
 }

@@ -1,132 +1,151 @@
-//! The half-beat phase check of the offline tracker (`auto/phase.rs`), made causal: a tracker
+//! The beat phase decision of the offline tracker (`auto/phase.rs`), made causal: a tracker
 //! that follows the loudest onsets can lock onto the off-beat (a loud snare or hi-hat between
-//! the beats). The kick and the bass mostly play on the beat, so at every announced beat,
-//! once half a period after it has been heard, the onset strength on the beat and halfway to
-//! the next is taken (the strongest value within a sixteenth of a period) in the band below
-//! 100 Hz and in the upper spectrum (the mean of the full band's and the bright flux's log
-//! ratios), with equal weight, and summed with a fading memory. When the sum says the
-//! positions between carry the beat, the tracker moves by half a period.
+//! the beats) or, in swung music, onto the swung off-beat. Every announced beat, once the
+//! interval after it has been heard, adds that interval's onsets (the full band, the bright
+//! flux, the low band and each octave, each normalised like the novelty) to the offline
+//! model's evidence, the older beats fading; when the evidence says the beats are off, the
+//! tracker moves them by the fraction of a period it names (a half, or a third for swing).
 
 use std::collections::VecDeque;
 
-/// Frames of the three flux curves kept.
+use super::novelty::Novelty;
+use super::onset::OnsetFrame;
+use crate::analysis::auto::phase::{CURVES, OnsetCurves, PhaseEvidence};
+
+/// Frames of the curves kept: the longest beat interval read (1 s at 60 BPM) and more.
 const RING: usize = 256;
 
-/// The on-beat and between-beat sums of one curve.
-#[derive(Clone, Copy, Default)]
-struct Sums {
-    on: f64,
-    between: f64,
+/// The recent frames of every curve, frame `n` at `n % RING`.
+struct Recent {
+    ring: Vec<[f32; CURVES]>,
 }
 
-impl Sums {
-    fn log_ratio(&self) -> f64 {
-        ((self.on + 1e-9) / (self.between + 1e-9)).ln()
+impl OnsetCurves for Recent {
+    fn peak(&self, curve: usize, at: usize, radius: usize) -> f32 {
+        (at.saturating_sub(radius)..=at + radius).map(|k| self.ring[k % RING][curve]).fold(0.0, f32::max)
     }
 }
 
 /// The running phase evidence.
 pub(super) struct PhaseCheck {
-    /// Per frame: full-band, low-band and bright flux.
-    ring: Vec<[f32; 3]>,
-    /// Beats announced, not measured yet: (frame, period).
-    pending: VecDeque<(u64, f64)>,
-    sums: [Sums; 3],
-    /// Beats measured since the last move.
+    recent: Recent,
+    /// Normalises the bright flux, the low band and the octaves (the full band comes in
+    /// normalised).
+    normalisers: Vec<Novelty>,
+    /// Beats announced, not measured yet: (frame, period, index).
+    pending: VecDeque<(u64, f64, u64)>,
+    evidence: PhaseEvidence,
+    /// Beats measured since the evidence started afresh.
     measured: u32,
     decay: f64,
     min_beats: u32,
     margin: f64,
 }
 
+/// How the phase check is set up.
+pub(super) struct PhaseSetup {
+    /// Beats over which the evidence fades to 1/e.
+    pub memory_beats: f64,
+    /// Beats measured before a move (and after a move by other than half a period).
+    pub min_beats: u32,
+    /// The half move needs the model's score below minus this.
+    pub margin: f64,
+    /// The novelty's mean window (frames), RMS time constant (frames) and floor.
+    pub mean_frames: usize,
+    pub rms_frames: f64,
+    pub floor: f32,
+}
+
 impl PhaseCheck {
-    /// Evidence fading over `memory_beats`; a move needs `min_beats` beats measured and the
-    /// summed log ratio below `-margin`.
-    pub fn new(memory_beats: f64, min_beats: u32, margin: f64) -> Self {
+    pub fn new(setup: &PhaseSetup) -> Self {
         Self {
-            ring: vec![[0.0; 3]; RING],
+            recent: Recent { ring: vec![[0.0; CURVES]; RING] },
+            normalisers: (1..CURVES).map(|_| Novelty::new(setup.mean_frames, setup.rms_frames, setup.floor)).collect(),
             pending: VecDeque::new(),
-            sums: [Sums::default(); 3],
+            evidence: PhaseEvidence::default(),
             measured: 0,
-            decay: (-1.0 / memory_beats.max(1.0)).exp(),
-            min_beats,
-            margin,
+            decay: (-1.0 / setup.memory_beats.max(1.0)).exp(),
+            min_beats: setup.min_beats,
+            margin: setup.margin,
         }
     }
 
-    /// Queues the beat announced at `frame` with `period` (frames) for measuring.
-    pub fn add_beat(&mut self, frame: u64, period: f64) {
-        self.pending.push_back((frame, period));
+    /// Queues the beat announced at `frame` with `period` (frames) and running `index`.
+    pub fn add_beat(&mut self, frame: u64, period: f64, index: u64) {
+        self.pending.push_back((frame, period, index));
     }
 
-    /// Adds frame `n`'s flux values and measures the beats it completes.
-    pub fn push_frame(&mut self, n: u64, full: f32, low: f32, bright: f32) {
-        self.ring[(n % RING as u64) as usize] = [full, low, bright];
-        while let Some(&(beat, period)) = self.pending.front() {
-            let reach = (period / 16.0).round().max(1.0) as u64;
-            let between = beat + (period / 2.0).round() as u64;
-            if n < between + reach {
+    /// Adds frame `n` (its normalised full-band onset `full` and its other fluxes) and
+    /// measures the beats it completes.
+    pub fn push_frame(&mut self, n: u64, full: f32, frame: &OnsetFrame) {
+        let raw = [frame.bright, frame.low].into_iter().chain(frame.octaves);
+        let slot = &mut self.recent.ring[(n % RING as u64) as usize];
+        slot[0] = full;
+        for ((value, normaliser), flux) in slot[1..].iter_mut().zip(&mut self.normalisers).zip(raw) {
+            *value = normaliser.next(flux);
+        }
+        while let Some(&(beat, period, index)) = self.pending.front() {
+            let end = beat + period.round().max(1.0) as u64;
+            let radius = (period / 16.0).round().max(1.0) as u64;
+            if n < end + radius {
                 break;
             }
             self.pending.pop_front();
-            if n >= beat + RING as u64 - reach {
+            if n - beat + radius >= RING as u64 {
                 continue;
             }
-            for (curve, sums) in self.sums.iter_mut().enumerate() {
-                let peak = |at: u64| {
-                    (at.saturating_sub(reach)..=at + reach)
-                        .map(|k| f64::from(self.ring[(k % RING as u64) as usize][curve]))
-                        .fold(0.0, f64::max)
-                };
-                sums.on = self.decay * sums.on + peak(beat);
-                sums.between = self.decay * sums.between + peak(between);
-            }
+            self.evidence.fade(self.decay);
+            self.evidence.add(&self.recent, beat as usize, end as usize, radius as usize, index as usize);
             self.measured += 1;
         }
     }
 
-    /// The beats moved by `fraction` of a period: by about half, the on-beat and between-beat
-    /// evidence trade places; otherwise it starts afresh.
+    /// The beats moved by `fraction` of a period: by about half, the evidence is read half a
+    /// period on; otherwise it starts afresh.
     pub fn moved(&mut self, fraction: f64) {
         if (fraction.abs() - 0.5).abs() < 0.15 {
-            for sums in &mut self.sums {
-                std::mem::swap(&mut sums.on, &mut sums.between);
-            }
+            self.evidence.move_half();
         } else {
-            self.sums = [Sums::default(); 3];
+            self.evidence = PhaseEvidence::default();
             self.measured = 0;
         }
     }
 
-    /// Whether the beats should move by half a period; if so the evidence starts afresh.
-    pub fn take_verdict(&mut self) -> bool {
+    /// The fraction of a period the beats should move by, if they should; the evidence
+    /// follows the move.
+    pub fn take_verdict(&mut self) -> Option<f64> {
         if self.measured < self.min_beats {
-            return false;
+            return None;
         }
-        let [full, low, bright] = self.sums.map(|s| s.log_ratio());
-        let on_beat = low + 0.5 * (full + bright);
-        if on_beat >= -self.margin {
-            return false;
-        }
-        self.sums = [Sums::default(); 3];
-        self.measured = 0;
-        true
+        let fraction = self.evidence.shift(self.margin, false)?;
+        self.moved(fraction);
+        Some(fraction)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::auto::OCTAVES;
 
-    /// A check fed 20 beats every 50 frames from frame 100, with the flux `at(frame)`.
-    fn fed(at: impl Fn(u64) -> [f32; 3]) -> PhaseCheck {
-        let mut check = PhaseCheck::new(16.0, 8, 0.1);
-        for beat in 0..20u64 {
-            check.add_beat(100 + 50 * beat, 50.0);
+    /// A check fed 24 beats every 50 frames from frame 100, the full band and every other
+    /// curve at `full(frame)` and `low(frame)`.
+    fn fed(full: impl Fn(u64) -> f32, low: impl Fn(u64) -> f32) -> PhaseCheck {
+        let mut check = PhaseCheck::new(&PhaseSetup {
+            memory_beats: 16.0,
+            min_beats: 8,
+            margin: 0.5,
+            mean_frames: 100,
+            rms_frames: 400.0,
+            floor: 0.05,
+        });
+        for beat in 0..24u64 {
+            check.add_beat(100 + 50 * beat, 50.0, beat);
         }
-        for n in 0..1200u64 {
-            let [full, low, bright] = at(n);
-            check.push_frame(n, full, low, bright);
+        for n in 0..1400u64 {
+            let frame =
+                OnsetFrame { flux: 0.0, low: low(n), bright: full(n), octaves: [low(n); OCTAVES], k_power: 0.0 };
+            check.push_frame(n, full(n), &frame);
         }
         check
     }
@@ -134,22 +153,14 @@ mod tests {
     #[test]
     fn a_kick_between_the_beats_moves_them() {
         // Kick and bass halfway (frames 125, 175, …), a hi-hat on the beats and between.
-        let mut check = fed(|n| match n % 50 {
-            25 => [2.0, 1.0, 1.0],
-            0 => [1.0, 0.1, 1.0],
-            _ => [0.0; 3],
-        });
-        assert!(check.take_verdict());
-        assert!(!check.take_verdict(), "the evidence starts afresh");
+        let mut check = fed(|n| [0.0, 1.0][usize::from(n % 25 == 0)], |n| [0.0, 1.0][usize::from(n % 50 == 25)]);
+        assert_eq!(check.take_verdict(), Some(0.5));
+        assert_eq!(check.take_verdict(), None, "the evidence follows the move");
     }
 
     #[test]
     fn beats_on_the_kick_stay() {
-        let mut check = fed(|n| match n % 50 {
-            0 => [2.0, 1.0, 1.0],
-            25 => [1.0, 0.1, 1.5],
-            _ => [0.0; 3],
-        });
-        assert!(!check.take_verdict());
+        let mut check = fed(|n| [0.0, 1.0][usize::from(n % 25 == 0)], |n| [0.0, 1.0][usize::from(n % 50 == 0)]);
+        assert_eq!(check.take_verdict(), None);
     }
 }
