@@ -119,6 +119,11 @@ impl PhaseEvidence {
         self.parity_intervals[parity % 2] += 1.0;
     }
 
+    /// Beat intervals added, faded as the sums are.
+    pub fn intervals(&self) -> f64 {
+        self.intervals
+    }
+
     /// Scales everything added so far by `factor` (a fading memory).
     pub fn fade(&mut self, factor: f64) {
         self.bands.iter_mut().flatten().for_each(|s| *s *= factor);

@@ -119,8 +119,9 @@ pub struct LiveParams {
     pub phase_memory_beats: f64,
     /// Beats measured before the phase check may move the beats (and again after a move).
     pub phase_min_beats: u32,
-    /// The phase check moves the beats by half a period when the phase model scores them below
-    /// minus this (`auto::phase`).
+    /// The phase check moves the beats by half a period when the phase model (`auto::phase`)
+    /// scores them below minus this with 32 beats of evidence (with `n` beats, this times
+    /// `sqrt(32 / n)`).
     pub phase_margin: f64,
     /// Beats over which the bar accents fade to 1/e.
     pub meter_memory_beats: f64,

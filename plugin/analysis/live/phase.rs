@@ -26,6 +26,9 @@ impl OnsetCurves for Recent {
     }
 }
 
+/// Beats of evidence at which the half move needs the model's score below minus the margin.
+const MARGIN_BEATS: f64 = 32.0;
+
 /// The running phase evidence.
 pub(super) struct PhaseCheck {
     recent: Recent,
@@ -48,7 +51,8 @@ pub(super) struct PhaseSetup {
     pub memory_beats: f64,
     /// Beats measured before a move (and after a move by other than half a period).
     pub min_beats: u32,
-    /// The half move needs the model's score below minus this.
+    /// The half move needs the model's score below minus this (with 32 beats of evidence;
+    /// with `n`, this times `sqrt(32 / n)`).
     pub margin: f64,
     /// The novelty's mean window (frames), RMS time constant (frames) and floor.
     pub mean_frames: usize,
@@ -117,7 +121,9 @@ impl PhaseCheck {
         if self.measured < self.min_beats {
             return None;
         }
-        let fraction = self.evidence.shift(self.margin, false)?;
+        // The score's noise falls as the evidence grows: the bar with it.
+        let margin = self.margin * (MARGIN_BEATS / self.evidence.intervals().max(1e-9)).sqrt();
+        let fraction = self.evidence.shift(margin, false)?;
         self.moved(fraction);
         Some(fraction)
     }
