@@ -31,4 +31,6 @@ pub(crate) use script_errors::collect_script_errors;
 pub use script_errors::{ScriptError, ScriptErrors, ScriptWarning};
 pub use styles::{DanceStyles, MusicDanceAppExt};
 pub use timelines::{TimelineCache, TimelineKey};
-pub(crate) use timelines::{assign_timelines, forget_changed_scripts, forget_unused_timelines, timelines_may_change};
+pub(crate) use timelines::{
+    assign_timelines, dances_being_written, forget_changed_scripts, forget_unused_timelines, timelines_may_change,
+};

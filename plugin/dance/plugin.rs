@@ -55,7 +55,7 @@ impl Plugin for DancePlugin {
                     (
                         collect_script_errors,
                         forget_changed_scripts,
-                        assign_timelines.run_if(timelines_may_change),
+                        assign_timelines.run_if(timelines_may_change.or_else(dances_being_written)),
                         hold_dancers,
                         advance_dancers,
                         advance_props,

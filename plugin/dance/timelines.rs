@@ -2,10 +2,11 @@
 //! character, song grid, offset and settings gets the same `Arc<Timeline>`, so
 //! a troupe of a thousand copies costs one compile and no per-dancer clones.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::sync::Arc;
 
 use bevy::prelude::*;
+use bevy::tasks::{AsyncComputeTaskPool, Task, futures::check_ready};
 
 use super::props::attach_props;
 use super::script_errors::ScriptWarning;
@@ -16,8 +17,12 @@ use crate::MusicDanceSettings;
 use crate::analysis::BeatMap;
 use crate::choreo::generate::{GenerateOptions, Relation, generate};
 use crate::choreo::groove::SceneMotion;
-use crate::choreo::{CompileSettings, GrooveSettings, Timeline, compile, compile_groove, idle_warnings};
-use crate::script::{DancePlan, GroovePlan, TroupePlan};
+use crate::choreo::primitives::hiphop::GrooveRegistry;
+use crate::choreo::style::StyleRegistry;
+use crate::choreo::{
+    CompileSettings, GrooveSettings, PrimitiveRegistry, Timeline, Warning, compile, compile_groove, idle_warnings,
+};
+use crate::script::{DancePlan, GroovePlan};
 use crate::song::{LiveBeats, SongPlayer, SongSpawnOrder};
 
 /// What a timeline was compiled from.
@@ -63,6 +68,82 @@ pub struct TimelineCache {
     timelines: HashMap<TimelineKey, Arc<Timeline>>,
     /// The props' motion of groove dances, by the same key.
     scenes: HashMap<TimelineKey, Arc<SceneMotion>>,
+    /// Dances being written for their songs on the async compute pool (`None`: the troupe
+    /// has no such character).
+    generating: HashMap<TimelineKey, Task<Option<Compiled>>>,
+}
+
+/// A timeline as the compiler made it, with its warnings and a groove's scene objects.
+struct Compiled {
+    timeline: Timeline,
+    warnings: Vec<Warning>,
+    scene: Option<SceneMotion>,
+}
+
+/// The dancer's and the plugin's settings a compile takes.
+#[derive(Clone, Copy)]
+struct CompileFor {
+    fps: f64,
+    dynamics: Option<bool>,
+    leg_length: f32,
+    offset_beats: f64,
+    snap_starts: bool,
+    seed: u64,
+}
+
+/// Compiles `plan` on `beat_map`; `script` is what the script says of dynamics and offset.
+fn compile_plan(
+    plan: Plan<'_>,
+    script: (bool, f64),
+    beat_map: &BeatMap,
+    primitives: &PrimitiveRegistry,
+    grooves: &GrooveRegistry,
+    own: CompileFor,
+) -> Compiled {
+    let compile_settings = CompileSettings {
+        fps: own.fps,
+        dynamics: own.dynamics.unwrap_or(script.0),
+        leg_length: own.leg_length,
+        offset_beats: own.offset_beats + script.1,
+        snap_starts: own.snap_starts,
+        ..default()
+    };
+    let (timeline, mut warnings, scene) = match plan {
+        Plan::Dance(plan) => {
+            let (timeline, warnings) = compile(plan, beat_map, primitives, &compile_settings);
+            (timeline, warnings, None)
+        }
+        Plan::Groove(plan) => {
+            let groove_settings = GrooveSettings { compile: compile_settings, seed: own.seed, ..default() };
+            let (groove, warnings) = compile_groove(plan, beat_map, grooves, &groove_settings);
+            info!("groove compiled with RANDOM seed {}", groove.seed);
+            (groove.timeline, warnings, Some(groove.scene))
+        }
+    };
+    warnings.extend(idle_warnings(&timeline, beat_map));
+    Compiled { timeline, warnings, scene }
+}
+
+/// The registries a compile reads, shared with the tasks that compile off the main thread.
+#[derive(Clone)]
+struct Registries {
+    styles: Arc<StyleRegistry>,
+    primitives: Arc<PrimitiveRegistry>,
+    grooves: Arc<GrooveRegistry>,
+}
+
+/// Writes the troupe `options` describe for `beat_map` and compiles dancer `character`'s part.
+fn generate_and_compile(
+    beat_map: &BeatMap,
+    options: &GenerateOptions,
+    character: u32,
+    registries: &Registries,
+    own: CompileFor,
+) -> Option<Compiled> {
+    let troupe = generate(beat_map, "generated", options).resolve(&registries.styles).value;
+    let c = troupe.characters.iter().find(|c| c.id == character)?;
+    let script = (c.dynamics, c.offset_beats);
+    Some(compile_plan(Plan::Dance(&c.dance), script, beat_map, &registries.primitives, &registries.grooves, own))
 }
 
 impl TimelineCache {
@@ -74,6 +155,11 @@ impl TimelineCache {
     /// Whether no timeline is compiled.
     pub fn is_empty(&self) -> bool {
         self.timelines.is_empty()
+    }
+
+    /// Whether a dance is being written on the async compute pool.
+    pub fn is_generating(&self) -> bool {
+        !self.generating.is_empty()
     }
 }
 
@@ -103,8 +189,8 @@ pub(crate) fn forget_changed_scripts(
 }
 
 /// Whether anything a timeline depends on changed this frame (scripts, beat maps,
-/// dancers, songs' beat sources, the plugin's settings): otherwise assigning timelines is
-/// skipped.
+/// dancers, songs' beat sources, the plugin's settings): otherwise, unless a dance is being
+/// written ([`dances_being_written`]), assigning timelines is skipped.
 pub(crate) fn timelines_may_change(
     settings: Res<MusicDanceSettings>,
     mut troupes: MessageReader<AssetEvent<Troupe>>,
@@ -119,8 +205,16 @@ pub(crate) fn timelines_may_change(
     events > 0 || !dancers.is_empty() || !songs.is_empty() || settings.is_changed()
 }
 
-/// Gives every dancer the timeline for its current key, compiling it once if needed.
-/// A dancer already dancing gets the new one as `pending` (taken at its next move boundary).
+/// Whether a generated dance is being written on the async compute pool (its dancers wait
+/// for it).
+pub(crate) fn dances_being_written(cache: Res<TimelineCache>) -> bool {
+    cache.is_generating()
+}
+
+/// Gives every dancer the timeline for its current key, compiling it once if needed (a
+/// generated dance is written and compiled on the async compute pool: the dancer waits in
+/// its first pose, or dances on, until it is ready). A dancer already dancing gets the new one
+/// as `pending` (taken at its next move boundary).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn assign_timelines(
     mut commands: Commands,
@@ -138,6 +232,8 @@ pub(crate) fn assign_timelines(
     mut dancers: Query<(Entity, &Dancer, &mut Choreography, Option<&DanceProps>)>,
 ) {
     let first_song = order.first();
+    // The keys of the dances being written that a dancer still wants.
+    let mut waiting: HashSet<TimelineKey> = HashSet::new();
     for (entity, dancer, mut choreography, props) in &mut dancers {
         let song = dancer.followed_song(first_song).and_then(|song| songs.get(song).ok());
         let Some(grid) = song.and_then(|(player, live)| player.dance_grid(live)) else { continue };
@@ -178,36 +274,45 @@ pub(crate) fn assign_timelines(
         let timeline = if let Some(timeline) = cache.timelines.get(&key) {
             timeline.clone()
         } else {
-            // Written here, on a miss only: every dancer of the same options and song shares it.
-            let generated: TroupePlan;
-            let (plan, script_dynamics) = match source {
-                PlanSource::Script(plan, script_dynamics) => (plan, script_dynamics),
-                PlanSource::Generated(options, character) => {
-                    generated = generate(beat_map, "generated", options).resolve(&styles.styles()).value;
-                    let Some(c) = generated.characters.iter().find(|c| c.id == character) else { continue };
-                    (Plan::Dance(&c.dance), (c.dynamics, c.offset_beats))
-                }
-            };
-            let compile_settings = CompileSettings {
+            // Compiled here, on a miss only: every dancer of the same key shares it.
+            let own = CompileFor {
                 fps: settings.start_frame_rate,
-                dynamics: dancer.dynamics.unwrap_or(script_dynamics.0),
+                dynamics: dancer.dynamics,
                 leg_length: dancer.leg_length,
-                offset_beats: dancer.offset_beats + script_dynamics.1,
+                offset_beats: dancer.offset_beats,
                 snap_starts: settings.snap_starts,
-                ..default()
+                seed: settings.seed,
             };
-            let (timeline, mut warnings) = match plan {
-                Plan::Dance(plan) => compile(plan, beat_map, &styles.primitives, &compile_settings),
-                Plan::Groove(plan) => {
-                    let groove_settings =
-                        GrooveSettings { compile: compile_settings, seed: settings.seed, ..default() };
-                    let (groove, warnings) = compile_groove(plan, beat_map, &styles.grooves, &groove_settings);
-                    info!("groove compiled with RANDOM seed {}", groove.seed);
-                    cache.scenes.insert(key.clone(), Arc::new(groove.scene));
-                    (groove.timeline, warnings)
+            let Compiled { timeline, warnings, scene } = match source {
+                PlanSource::Script(plan, script) => {
+                    compile_plan(plan, script, beat_map, &styles.primitives, &styles.grooves, own)
+                }
+                PlanSource::Generated(options, character) => {
+                    waiting.insert(key.clone());
+                    let Some(task) = cache.generating.get_mut(&key) else {
+                        let (map, options) = (beat_map.clone(), options.clone());
+                        let registries = Registries {
+                            styles: styles.styles(),
+                            primitives: styles.primitives.clone(),
+                            grooves: styles.grooves.clone(),
+                        };
+                        let task = AsyncComputeTaskPool::get()
+                            .spawn(async move { generate_and_compile(&map, &options, character, &registries, own) });
+                        cache.generating.insert(key.clone(), task);
+                        continue;
+                    };
+                    let Some(done) = check_ready(task) else { continue };
+                    cache.generating.remove(&key);
+                    let Some(compiled) = done else {
+                        warn!("a generated troupe of {} dancers has no character {character}", options.dancers);
+                        continue;
+                    };
+                    compiled
                 }
             };
-            warnings.extend(idle_warnings(&timeline, beat_map));
+            if let Some(scene) = scene {
+                cache.scenes.insert(key.clone(), Arc::new(scene));
+            }
             let asset_path = |path: Option<bevy::asset::AssetPath>| {
                 path.map_or_else(|| "(a script added in code)".to_string(), |p| p.to_string())
             };
@@ -249,6 +354,8 @@ pub(crate) fn assign_timelines(
         }
         choreography.key = Some(key);
     }
+    // A dance no dancer waits for any more (its song or options changed) is not finished.
+    cache.generating.retain(|key, _| waiting.contains(key));
 }
 
 /// Drops the timelines no dancer dances any more or takes at its next move boundary (the
@@ -259,6 +366,6 @@ pub(crate) fn forget_unused_timelines(mut cache: ResMut<TimelineCache>) {
         return;
     }
     cache.timelines.retain(|_, timeline| Arc::strong_count(timeline) > 1);
-    let TimelineCache { timelines, scenes } = &mut *cache;
+    let TimelineCache { timelines, scenes, .. } = &mut *cache;
     scenes.retain(|key, _| timelines.contains_key(key));
 }

@@ -463,7 +463,13 @@ fn dancers_with_no_script_dance_what_the_generator_writes_for_their_song() {
     let canon = GenerateOptions { dancers: 2, relation: Relation::Canon { beats: 2 }, ..default() };
     let second = app.world_mut().spawn(Dancer::generated(canon, 2)).id();
     let all: Vec<Entity> = auto.iter().copied().chain([second]).collect();
-    wait_until(&mut app, |app| all.iter().all(|&d| app.world().get::<Choreography>(d).unwrap().timeline().is_some()));
+    let posed = |app: &App, d: Entity| app.world().get::<Choreography>(d).unwrap().timeline().is_some();
+    // The dances are written on the async compute pool: the frame that starts them poses nobody.
+    let generating = |app: &App| app.world().resource::<bevy_music_dance::dance::TimelineCache>().is_generating();
+    wait_until(&mut app, |app| generating(app));
+    assert!(all.iter().all(|&d| !posed(&app, d)), "nobody waits on the main thread");
+    wait_until(&mut app, |app| all.iter().all(|&d| posed(app, d)));
+    assert!(!generating(&app), "every finished task is taken");
     let timeline = |app: &App, d: Entity| app.world().get::<Choreography>(d).unwrap().timeline().unwrap().clone();
     assert!(std::sync::Arc::ptr_eq(&timeline(&app, auto[0]), &timeline(&app, auto[1])), "one compile for both");
     // It dances the song from its first beat to its last, on the beat map's grid.
