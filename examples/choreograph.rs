@@ -4,7 +4,7 @@
 //!
 //! ```text
 //! cargo run --release --example choreograph -- song.wav [--dancers N] [--seed S]
-//!     [--relation unison|canon|call|variation] [--formation line|two-lines|circle|grid] [--out DIR]
+//!     [--relation unison|canon|call|variation|mirror] [--formation line|two-lines|circle|grid] [--out DIR]
 //! cargo run --release --example bake -- DIR/song.troupe song.wav        # bake it
 //! cargo run --release --example dance_report -- DIR/song.troupe song.wav  # judge it
 //! ```
@@ -21,7 +21,7 @@ use std::process::ExitCode;
 use bevy_music_dance::audio::decode_song;
 use bevy_music_dance::choreo::generate::{Formation, GenerateOptions, Relation, generate};
 
-const USAGE: &str = "usage: choreograph SONG [--dancers N] [--seed S] [--relation unison|canon|call|variation] \
+const USAGE: &str = "usage: choreograph SONG [--dancers N] [--seed S] [--relation unison|canon|call|variation|mirror] \
                      [--formation line|two-lines|circle|grid] [--out DIR]";
 
 fn main() -> ExitCode {
@@ -39,13 +39,9 @@ fn run() -> Result<(), String> {
             "--dancers" => options.dancers = value()?.parse().map_err(|e| format!("--dancers: {e}"))?,
             "--seed" => options.seed = value()?.parse().map_err(|e| format!("--seed: {e}"))?,
             "--relation" => {
-                options.relation = match value()?.as_str() {
-                    "unison" => Relation::Unison,
-                    "canon" => Relation::Canon { beats: 2 },
-                    "call" => Relation::CallAndResponse,
-                    "variation" => Relation::Variation,
-                    other => return Err(format!("unknown relation {other}\n{USAGE}")),
-                }
+                let name = value()?;
+                options.relation =
+                    Relation::from_name(&name).ok_or_else(|| format!("unknown relation {name}\n{USAGE}"))?;
             }
             "--formation" => {
                 options.formation = match value()?.as_str() {

@@ -3,7 +3,7 @@
 //! dance at 60 fps and measures it, then prints one row per song and the means.
 //!
 //! ```text
-//! cargo run --release --example eval_choreography -- SONG... [--relation unison|canon|call|variation] [--dancers N]
+//! cargo run --release --example eval_choreography -- SONG... [--relation unison|canon|call|variation|mirror] [--dancers N]
 //! ```
 //!
 //! Columns: script errors and warnings (resolver and compiler, idle spans included); the share
@@ -29,7 +29,7 @@ use bevy_music_dance::choreo::style::StyleRegistry;
 use bevy_music_dance::choreo::{CompileSettings, PrimitiveRegistry, TimedMove, compile_troupe, idle_warnings};
 use bevy_music_dance::export::{bake, measure};
 
-const USAGE: &str = "usage: eval_choreography SONG... [--relation unison|canon|call|variation] [--dancers N]";
+const USAGE: &str = "usage: eval_choreography SONG... [--relation unison|canon|call|variation|mirror] [--dancers N]";
 
 /// One song's figures.
 struct Row {
@@ -62,13 +62,7 @@ fn run() -> Result<(), String> {
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--relation" => {
-                options.relation = match args.next().as_deref() {
-                    Some("unison") => Relation::Unison,
-                    Some("canon") => Relation::Canon { beats: 2 },
-                    Some("call") => Relation::CallAndResponse,
-                    Some("variation") => Relation::Variation,
-                    _ => return Err(USAGE.into()),
-                }
+                options.relation = args.next().as_deref().and_then(Relation::from_name).ok_or(USAGE)?;
             }
             "--dancers" => options.dancers = args.next().and_then(|v| v.parse().ok()).ok_or(USAGE)?,
             _ if !arg.starts_with("--") => songs.push(PathBuf::from(arg)),

@@ -38,6 +38,9 @@ pub struct CompileSettings {
     /// Move `START f` frames onto the song's nearest beat (a frame further than 1/16 beat
     /// from it is warned about either way). Off keeps the thesis's exact frames.
     pub snap_starts: bool,
+    /// The dance seen in a mirror (`MIRROR: on` in a master script): the timeline's samples
+    /// have left and right swapped ([`Controls::mirrored`](crate::motion::Controls::mirrored)).
+    pub mirror: bool,
 }
 
 impl CompileSettings {
@@ -59,6 +62,7 @@ impl Default for CompileSettings {
             facing: 0.0,
             offset_beats: 0.0,
             snap_starts: true,
+            mirror: false,
         }
     }
 }
@@ -195,10 +199,10 @@ pub fn compile(
         });
     }
     warnings.sort_by(|a, b| a.beat.total_cmp(&b.beat));
-    (Timeline { moves, initial, dims, tracks }, warnings)
+    (Timeline { moves, initial, dims, tracks, mirrored: settings.mirror }, warnings)
 }
 
-/// Compiles every character of a troupe, each with its own `DYNAMICS` and `OFFSET`.
+/// Compiles every character of a troupe, each with its own `DYNAMICS`, `OFFSET` and `MIRROR`.
 pub fn compile_troupe(
     troupe: &TroupePlan,
     beats: &BeatMap,
@@ -212,6 +216,7 @@ pub fn compile_troupe(
             let settings = CompileSettings {
                 dynamics: c.dynamics,
                 offset_beats: settings.offset_beats + c.offset_beats,
+                mirror: settings.mirror != c.mirror,
                 ..settings.clone()
             };
             let (timeline, warnings) = compile(&c.dance, beats, registry, &settings);
@@ -484,6 +489,7 @@ mod tests {
             dynamics,
             style: "celtic".into(),
             offset_beats,
+            mirror: false,
             dance: dance(vec![planned("HOP", None, (0.0, 0.5))]),
         };
         let troupe = TroupePlan { characters: vec![character(1, true, 0.0), character(2, false, 2.0)] };

@@ -72,6 +72,9 @@ pub struct Timeline {
     pub dims: BodyDims,
     /// The control tracks that sampling evaluates.
     pub tracks: Tracks,
+    /// Samples are mirrored: left and right swapped (the tracks and moves are the dance as
+    /// written; the compiler's foot rules judge that one).
+    pub mirrored: bool,
 }
 
 impl Timeline {
@@ -138,6 +141,9 @@ impl Timeline {
         out.left_ear = Default::default();
         out.right_ear = Default::default();
         tracks.offsets.apply(t, out, d, &mut cursor.offsets);
+        if self.mirrored {
+            *out = out.mirrored();
+        }
     }
 
     /// When the last move ends, seconds (0 for an empty dance).

@@ -22,7 +22,7 @@ use crate::choreo::style::StyleRegistry;
 use crate::choreo::{
     CompileSettings, GrooveSettings, PrimitiveRegistry, Timeline, Warning, compile, compile_groove, idle_warnings,
 };
-use crate::script::{DancePlan, GroovePlan};
+use crate::script::{CharacterPlan, DancePlan, GroovePlan};
 use crate::song::{LiveBeats, SongPlayer, SongSpawnOrder};
 
 /// What a timeline was compiled from.
@@ -58,7 +58,7 @@ enum Plan<'a> {
 /// Where a dancer's plan comes from: a loaded script (with its `DYNAMICS:` and `OFFSET:`), or
 /// the generator, which writes it only when no compiled timeline matches.
 enum PlanSource<'a> {
-    Script(Plan<'a>, (bool, f64)),
+    Script(Plan<'a>, ScriptSettings),
     Generated(&'a GenerateOptions, u32),
 }
 
@@ -91,10 +91,27 @@ struct CompileFor {
     seed: u64,
 }
 
-/// Compiles `plan` on `beat_map`; `script` is what the script says of dynamics and offset.
+/// What a master script says of one character (a lone script: dynamics on, no offset, no
+/// mirror).
+#[derive(Clone, Copy)]
+struct ScriptSettings {
+    dynamics: bool,
+    offset_beats: f64,
+    mirror: bool,
+}
+
+impl ScriptSettings {
+    const ALONE: Self = Self { dynamics: true, offset_beats: 0.0, mirror: false };
+
+    fn of(c: &CharacterPlan) -> Self {
+        Self { dynamics: c.dynamics, offset_beats: c.offset_beats, mirror: c.mirror }
+    }
+}
+
+/// Compiles `plan` on `beat_map`; `script` is what the script says of the character.
 fn compile_plan(
     plan: Plan<'_>,
-    script: (bool, f64),
+    script: ScriptSettings,
     beat_map: &BeatMap,
     primitives: &PrimitiveRegistry,
     grooves: &GrooveRegistry,
@@ -102,9 +119,10 @@ fn compile_plan(
 ) -> Compiled {
     let compile_settings = CompileSettings {
         fps: own.fps,
-        dynamics: own.dynamics.unwrap_or(script.0),
+        dynamics: own.dynamics.unwrap_or(script.dynamics),
         leg_length: own.leg_length,
-        offset_beats: own.offset_beats + script.1,
+        offset_beats: own.offset_beats + script.offset_beats,
+        mirror: script.mirror,
         snap_starts: own.snap_starts,
         ..default()
     };
@@ -142,8 +160,14 @@ fn generate_and_compile(
 ) -> Option<Compiled> {
     let troupe = generate(beat_map, "generated", options).resolve(&registries.styles).value;
     let c = troupe.characters.iter().find(|c| c.id == character)?;
-    let script = (c.dynamics, c.offset_beats);
-    Some(compile_plan(Plan::Dance(&c.dance), script, beat_map, &registries.primitives, &registries.grooves, own))
+    Some(compile_plan(
+        Plan::Dance(&c.dance),
+        ScriptSettings::of(c),
+        beat_map,
+        &registries.primitives,
+        &registries.grooves,
+        own,
+    ))
 }
 
 impl TimelineCache {
@@ -242,16 +266,16 @@ pub(crate) fn assign_timelines(
             DanceSource::Troupe { troupe, character } => {
                 let Some(troupe_asset) = troupes.get(troupe) else { continue };
                 let Some(c) = troupe_asset.plan.characters.iter().find(|c| c.id == *character) else { continue };
-                let plan = PlanSource::Script(Plan::Dance(&c.dance), (c.dynamics, c.offset_beats));
+                let plan = PlanSource::Script(Plan::Dance(&c.dance), ScriptSettings::of(c));
                 (ScriptId::Character(troupe.id(), *character), plan)
             }
             DanceSource::Dance(dance) => {
                 let Some(asset) = dances.get(dance) else { continue };
-                (ScriptId::Dance(dance.id()), PlanSource::Script(Plan::Dance(&asset.plan), (true, 0.0)))
+                (ScriptId::Dance(dance.id()), PlanSource::Script(Plan::Dance(&asset.plan), ScriptSettings::ALONE))
             }
             DanceSource::Groove(groove) => {
                 let Some(asset) = grooves.get(groove) else { continue };
-                (ScriptId::Groove(groove.id()), PlanSource::Script(Plan::Groove(&asset.plan), (true, 0.0)))
+                (ScriptId::Groove(groove.id()), PlanSource::Script(Plan::Groove(&asset.plan), ScriptSettings::ALONE))
             }
             DanceSource::Generated { options, character } => {
                 (ScriptId::Generated(options.script_key(), *character), PlanSource::Generated(options, *character))

@@ -307,6 +307,31 @@ impl Controls {
         }
     }
 
+    /// The same pose seen in a mirror on the dancer's centre plane (`x = 0`): left and right
+    /// swap, every position's `x` and every yaw and roll change sign (a turn to the left
+    /// becomes a turn to the right, a turned-out left foot a turned-out right one). Pitches and
+    /// the knees' outward turn, which do not tell left from right, stay.
+    pub fn mirrored(&self) -> Self {
+        let flip = |v: Vec3| Vec3::new(-v.x, v.y, v.z);
+        let foot = |f: &FootControl| FootControl { position: flip(f.position), yaw: -f.yaw, ..*f };
+        let ear = |e: &EarControl| EarControl { roll: -e.roll, ..*e };
+        Self {
+            locator: LocatorControl { position: flip(self.locator.position), yaw: -self.locator.yaw },
+            upper_body: UpperBodyControl {
+                position: flip(self.upper_body.position),
+                yaw: -self.upper_body.yaw,
+                ..self.upper_body
+            },
+            left_leg: foot(&self.right_leg),
+            right_leg: foot(&self.left_leg),
+            left_arm: ArmControl { hand: flip(self.right_arm.hand) },
+            right_arm: ArmControl { hand: flip(self.left_arm.hand) },
+            head: HeadControl { yaw: -self.head.yaw, roll: -self.head.roll, ..self.head },
+            left_ear: ear(&self.right_ear),
+            right_ear: ear(&self.left_ear),
+        }
+    }
+
     /// Where a relaxed arm hangs: straight down at the side, hands slightly forward and out.
     pub fn relaxed_hand(side: Side, dims: &BodyDims) -> Vec3 {
         Vec3::new(side.sign() * 0.03 * dims.leg, -0.6 * dims.leg, 0.04 * dims.leg)
@@ -353,6 +378,29 @@ mod tests {
         assert_eq!(HeadControl::default().rotation(), Quat::IDENTITY);
         let ear = EarControl { pitch: 0.3, roll: -0.2 };
         assert!(ear.rotation().abs_diff_eq(Quat::from_rotation_x(0.3) * Quat::from_rotation_z(-0.2), 1e-6));
+    }
+
+    #[test]
+    fn the_mirror_swaps_the_sides_and_mirrored_twice_is_the_pose() {
+        let dims = BodyDims::default();
+        let mut pose = Controls::standing(&dims, 0.3);
+        pose.left_leg.position.z += 0.2;
+        pose.left_leg.pitch = 0.4;
+        pose.locator = LocatorControl { position: Vec3::new(0.5, 0.0, 0.1), yaw: 0.7 };
+        pose.head = HeadControl { yaw: 0.2, pitch: 0.1, roll: -0.3 };
+        pose.right_arm.hand.y += 0.3;
+        let mirrored = pose.mirrored();
+        // The raised, forward left foot is now the right one, on the other side, still turned out.
+        assert_eq!(mirrored.right_leg.position, Vec3::new(-pose.left_leg.position.x, 0.0, pose.left_leg.position.z));
+        assert_eq!((mirrored.right_leg.pitch, mirrored.right_leg.yaw), (0.4, -pose.left_leg.yaw));
+        assert!(mirrored.right_leg.yaw < 0.0 && mirrored.right_leg.position.x < 0.0);
+        assert_eq!(mirrored.left_arm.hand.y, pose.right_arm.hand.y);
+        assert_eq!((mirrored.locator.position.x, mirrored.locator.yaw), (-0.5, -0.7));
+        assert_eq!((mirrored.head.yaw, mirrored.head.pitch, mirrored.head.roll), (-0.2, 0.1, 0.3));
+        assert_eq!(mirrored.mirrored(), pose);
+        // Standing straight is its own mirror image.
+        let standing = Controls::standing(&dims, 0.3);
+        assert_eq!(standing.mirrored(), standing);
     }
 
     #[test]

@@ -282,6 +282,14 @@ fn master_script_errors() {
         "DYNAMICS must be on or off, not `of`",
     );
     assert_eq!(d.suggestion.as_deref(), Some("off"));
+    let d = only(
+        &troupe("CHARACTER 1 MIRROR: yes;\nMAPPING CHARACTER 1: a;", &a),
+        Error,
+        1,
+        21,
+        "MIRROR must be on or off, not `yes`",
+    );
+    assert_eq!(d.expected.as_deref(), Some("on or off"));
     let d =
         only(&troupe("CHARACTER 1 STYLE: celtik;\nMAPPING CHARACTER 1: a;", &a), Error, 1, 20, "unknown style celtik");
     assert_eq!(d.suggestion.as_deref(), Some("celtic"));

@@ -40,6 +40,9 @@ pub struct CharacterPlan {
     /// `OFFSET: beats` (extension): the whole dance starts this many beats later (a canon).
     #[serde(default)]
     pub offset_beats: f64,
+    /// `MIRROR: on|off` (extension): the dance seen in a mirror, left and right swapped.
+    #[serde(default)]
+    pub mirror: bool,
     /// The character's sequence script, resolved.
     pub dance: DancePlan,
 }

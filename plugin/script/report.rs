@@ -123,6 +123,9 @@ pub fn troupe_report(plan: &TroupePlan, time: &Timebase) -> (String, Vec<Diagnos
         if c.offset_beats != 0.0 {
             let _ = write!(title, ", offset {} beats", c.offset_beats);
         }
+        if c.mirror {
+            title.push_str(", mirrored");
+        }
         title.push(')');
         write_lines(&mut out, &title, &spans, &idle, time);
         out.push('\n');

@@ -28,8 +28,8 @@ pub const BODY_KEYS: [&str; 11] = [
     "RIGHTFOOT",
 ];
 /// Setting keys of a character declaration: `DYNAMICS: on|off`, and the extensions
-/// `STYLE: name` and `OFFSET: beats`.
-pub const SETTING_KEYS: [&str; 3] = ["DYNAMICS", "STYLE", "OFFSET"];
+/// `STYLE: name`, `OFFSET: beats` and `MIRROR: on|off`.
+pub const SETTING_KEYS: [&str; 4] = ["DYNAMICS", "STYLE", "OFFSET", "MIRROR"];
 /// The style a character dances when it names none.
 pub const DEFAULT_STYLE: &str = "celtic";
 
@@ -142,6 +142,7 @@ fn character_settings(
         dynamics: true,
         style: DEFAULT_STYLE.to_string(),
         offset_beats: 0.0,
+        mirror: false,
         dance: DancePlan { file: String::new(), segments: Vec::new() },
     };
     let mut keys = HashSet::new();
@@ -154,11 +155,13 @@ fn character_settings(
         }
         let value = &b.value.value;
         match key.as_str() {
-            "DYNAMICS" => match value.to_ascii_lowercase().as_str() {
-                "on" => plan.dynamics = true,
-                "off" => plan.dynamics = false,
+            "DYNAMICS" | "MIRROR" => match value.to_ascii_lowercase().as_str() {
+                on @ ("on" | "off") => {
+                    let flag = if key == "DYNAMICS" { &mut plan.dynamics } else { &mut plan.mirror };
+                    *flag = on == "on";
+                }
                 _ => diagnostics.push(
-                    src.error(b.value.span, format!("DYNAMICS must be on or off, not `{value}`"))
+                    src.error(b.value.span, format!("{key} must be on or off, not `{value}`"))
                         .with_expected("on or off")
                         .with_suggestion(suggest(value, ["on", "off"])),
                 ),

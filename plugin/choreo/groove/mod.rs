@@ -124,7 +124,8 @@ pub fn compile_groove(
         left: Vec3::new(facing.cos(), 0.0, -facing.sin()),
         scene_objects,
         scene,
-        timeline: Timeline { moves: Vec::new(), initial: state, dims, tracks },
+        // A groove has no master script to mirror it; its props follow the hands as written.
+        timeline: Timeline { moves: Vec::new(), initial: state, dims, tracks, mirrored: false },
         busy: HashMap::new(),
         sway_side: HashMap::new(),
         object_busy: HashMap::new(),
