@@ -475,7 +475,7 @@ mod tests {
         }
         let (timeline, warnings) = run(&DancePlan { file: String::new(), segments: Vec::new() }, &beats);
         assert!(timeline.moves.is_empty() && warnings.is_empty() && timeline.end() == 0.0);
-        assert_eq!(timeline.foot_state_at(3.0), &timeline.initial);
+        assert_eq!(timeline.foot_state_at(3.0), timeline.initial);
     }
 
     #[test]

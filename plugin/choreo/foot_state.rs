@@ -53,4 +53,22 @@ impl FootState {
     pub fn is_airborne(&self, side: Side) -> bool {
         self.airborne[side.index()]
     }
+
+    /// The state seen in a mirror on the dancer's centre plane (`x = 0`), as
+    /// [`Controls::mirrored`](crate::motion::Controls::mirrored) sees the pose: the other
+    /// foot in front, the feet's places and records swapped, positions' `x` and yaws negated.
+    pub fn mirrored(&self) -> Self {
+        let flip = |v: Vec3| Vec3::new(-v.x, v.y, v.z);
+        let foot = |f: &PlantedFoot| PlantedFoot { position: flip(f.position), yaw: -f.yaw };
+        let [left, right] = &self.planted;
+        Self {
+            front: self.front.other(),
+            planted: [foot(right), foot(left)],
+            airborne: [self.airborne[1], self.airborne[0]],
+            facing: -self.facing,
+            lift_level: [self.lift_level[1], self.lift_level[0]],
+            stance_centre: self.stance_centre.map(flip),
+            ..*self
+        }
+    }
 }

@@ -72,8 +72,9 @@ pub struct Timeline {
     pub dims: BodyDims,
     /// The control tracks that sampling evaluates.
     pub tracks: Tracks,
-    /// Samples are mirrored: left and right swapped (the tracks and moves are the dance as
-    /// written; the compiler's foot rules judge that one).
+    /// Samples and foot states ([`Timeline::foot_state_at`]) are mirrored: left and right
+    /// swapped (the tracks, the moves and their foot states are the dance as written; the
+    /// compiler's foot rules judge that one).
     pub mirrored: bool,
 }
 
@@ -162,9 +163,10 @@ impl Timeline {
         self.moves.partition_point(|m| m.start <= t).checked_sub(1)
     }
 
-    /// The foot state at `t`: the state once the latest move started by `t` is laid down
-    /// (the initial state before any).
-    pub fn foot_state_at(&self, t: f64) -> &FootState {
-        self.move_index_at(t).map_or(&self.initial, |i| &self.moves[i].after)
+    /// The foot state at `t`, as danced (mirrored for a mirrored timeline): the state once
+    /// the latest move started by `t` is laid down (the initial state before any).
+    pub fn foot_state_at(&self, t: f64) -> FootState {
+        let state = self.move_index_at(t).map_or(&self.initial, |i| &self.moves[i].after);
+        if self.mirrored { state.mirrored() } else { *state }
     }
 }

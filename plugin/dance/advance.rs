@@ -78,7 +78,7 @@ pub(crate) fn advance_dancers(
         timeline.sample_with(time, &mut choreography.cursor, &mut controls.0);
         // The foot state arrives with the dancer's first timeline.
         if let Some(mut feet) = feet {
-            *feet = *timeline.foot_state_at(time);
+            *feet = timeline.foot_state_at(time);
         }
         choreography.time = time;
     }

@@ -370,7 +370,7 @@ pub(crate) fn assign_timelines(
             attach_props(&mut commands, entity, scene.clone(), props);
         }
         if choreography.timeline.is_none() {
-            commands.entity(entity).insert(timeline.initial);
+            commands.entity(entity).insert(timeline.foot_state_at(f64::NEG_INFINITY));
             choreography.timeline = Some(timeline);
             choreography.fresh = true;
         } else {

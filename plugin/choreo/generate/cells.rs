@@ -103,7 +103,7 @@ mod tests {
                 let end = f64::from(reps as u32 * cell.beats) * 0.5;
                 let last = timeline.moves.last().unwrap();
                 assert!((last.end.max(last.slot_end) - end).abs() < 1e-9, "{}: {} beats", cell.text, cell.beats);
-                let (before, after) = (timeline.initial, *timeline.foot_state_at(end + 0.01));
+                let (before, after) = (timeline.initial, timeline.foot_state_at(end + 0.01));
                 let centre = |f: &crate::choreo::FootState| (f.planted[0].position + f.planted[1].position) * 0.5;
                 assert!((centre(&after) - centre(&before)).length() < 1e-3, "{} drifts", cell.text);
                 assert_eq!(after.front, before.front, "{}", cell.text);

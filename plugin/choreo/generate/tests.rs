@@ -37,6 +37,9 @@ fn the_mirrored_half_of_the_troupe_dances_the_mirror_image() {
         let t = 0.5 + f64::from(k) * 0.25;
         let (a, b) = (written.sample(t), mirror.sample(t));
         assert_eq!(b, a.mirrored(), "at {t} s");
+        let (feet, mirrored_feet) = (written.foot_state_at(t), mirror.foot_state_at(t));
+        assert_eq!(mirrored_feet, feet.mirrored(), "at {t} s");
+        assert_eq!(mirrored_feet.front, feet.front.other());
         asymmetric += usize::from(a.mirrored() != a);
     }
     // One foot in front, steps to a side: most of the time a pose is not its own mirror image.
