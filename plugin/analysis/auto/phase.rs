@@ -192,11 +192,13 @@ impl PhaseEvidence {
         // sixths of the way to the next beat.
         let evidence =
             |sixth: usize| (self.log_ratio(0, sixth) + self.log_ratio(1, sixth)) / 2.0 + self.log_ratio(2, sixth);
-        let half = evidence(HALFWAY);
-        let (third, two_thirds) = (evidence(SIXTHS / 3), evidence(2 * SIXTHS / 3));
-        let swung = third.min(two_thirds);
-        if swing && swung < half - SWING_MARGIN && swung < SWUNG_OFF_BEAT {
-            return (third < two_thirds).then_some(1.0 / 3.0);
+        if swing {
+            let half = evidence(HALFWAY);
+            let (third, two_thirds) = (evidence(SIXTHS / 3), evidence(2 * SIXTHS / 3));
+            let swung = third.min(two_thirds);
+            if swung < half - SWING_MARGIN && swung < SWUNG_OFF_BEAT {
+                return (third < two_thirds).then_some(1.0 / 3.0);
+            }
         }
         (self.score() < -margin).then_some(0.5)
     }
