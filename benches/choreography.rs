@@ -7,10 +7,10 @@
 use std::hint::black_box;
 
 use bevy_music_dance::analysis::{AnalysisSettings, BeatMap, ListedBeat, analyze};
-use bevy_music_dance::choreo::compile_troupe;
 use bevy_music_dance::choreo::generate::{GenerateOptions, Relation, generate};
 use bevy_music_dance::choreo::style::StyleRegistry;
 use bevy_music_dance::choreo::{CompileSettings, PrimitiveRegistry, compile};
+use bevy_music_dance::choreo::{Compilers, compile_troupe};
 use bevy_music_dance::script::{DancePlan, MemorySource, ResolveOptions, resolve_troupe};
 use bevy_music_dance::synth::render_medley;
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -58,7 +58,7 @@ fn bench_generate(c: &mut Criterion) {
     // A 4-minute medley, analysed once (beats and structure) outside the timing.
     let song = render_medley(2026, 240.0, 22_050);
     let map = analyze(&song.audio, &AnalysisSettings::default()).expect("the medley analyses");
-    let registry = PrimitiveRegistry::celtic();
+    let compilers = Compilers::builtin();
     let styles = StyleRegistry::builtin();
     let settings = CompileSettings::default();
     eprintln!("medley: {:.1} s, {} bars, {} sections", map.duration, map.bar_count(), map.structure.sections.len());
@@ -70,7 +70,7 @@ fn bench_generate(c: &mut Criterion) {
         c.bench_function(&format!("generate, resolve and compile 4 min, 16 dancers, {name}"), |b| {
             b.iter(|| {
                 let plan = generate(black_box(&map), "medley", &options).resolve(&styles).value;
-                compile_troupe(&plan, &map, &registry, &settings)
+                compile_troupe(&plan, &map, &compilers, &settings, 1)
             })
         });
     }

@@ -21,11 +21,12 @@ use bevy_music_dance::analysis::BeatMap;
 use bevy_music_dance::choreo::primitives::hiphop::GrooveRegistry;
 use bevy_music_dance::choreo::style::{StyleCatalog, StyleRegistry};
 use bevy_music_dance::choreo::{
-    CompileSettings, GrooveSettings, PrimitiveRegistry, Warning, compile, compile_groove, compile_troupe, idle_warnings,
+    CompileSettings, Compilers, GrooveSettings, PrimitiveRegistry, Warning, compile, compile_groove, compile_troupe,
+    idle_warnings,
 };
 use bevy_music_dance::script::{
-    Diagnostic, FsSource, ResolveOptions, Severity, StartGrid, Timebase, dance_report, groove_report, resolve_dance,
-    resolve_groove, resolve_troupe, troupe_report,
+    Diagnostic, FsSource, HIPHOP_STYLE, ResolveOptions, Severity, StartGrid, Timebase, dance_report, groove_report,
+    resolve_dance, resolve_groove, resolve_troupe, troupe_report,
 };
 
 const USAGE: &str = "usage: check <script.troupe|.dance|.txt|.groove> [--bpm N | --beats song.beats.ron] [--fps N] \
@@ -127,14 +128,22 @@ fn run() -> Result<bool, String> {
             let r = resolve_troupe(&args.script, &text, &FsSource, &registry, options);
             let (report, warnings) = troupe_report(&r.value, &time);
             if known && !r.has_errors() {
-                for c in compile_troupe(&r.value, &map, &PrimitiveRegistry::celtic(), &settings) {
-                    compiled.push((format!("character {}", c.id), c.warnings));
+                for (c, plan) in compile_troupe(&r.value, &map, &Compilers::builtin(), &settings, 1)
+                    .into_iter()
+                    .zip(&r.value.characters)
+                {
+                    let mut warnings = c.warnings;
+                    // The report gives the idle spans of sequence scripts; a groove's come from its moves.
+                    if song && plan.groove.is_some() {
+                        warnings.extend(idle_warnings(&c.timeline, &map));
+                    }
+                    compiled.push((format!("character {}", c.id), warnings));
                 }
             }
             (r.diagnostics, r.sources, report, warnings)
         }
         "groove" => {
-            let style = registry.get("hiphop").ok_or("the hiphop style is not registered")?;
+            let style = registry.get(HIPHOP_STYLE).ok_or("the hiphop style is not registered")?;
             let r = resolve_groove(&args.script, &text, style);
             let report = groove_report(&r.value, &time);
             if known && !r.has_errors() {

@@ -1,9 +1,10 @@
 //! Writes a dance for a song nobody scripted: analyses the song (beats, loudness, structure),
-//! generates a troupe (`choreo::generate`) and writes `OUT/<song stem>.troupe` with the
-//! `.dance` files it maps, then prints the structure it used and the moves it chose.
+//! generates a troupe (`choreo::generate`) and writes `OUT/<song stem>.troupe` with the scripts
+//! it maps (`.dance` files for the Celtic style, `.groove` files for hip-hop), then prints the
+//! structure it used and the moves it chose.
 //!
 //! ```text
-//! cargo run --release --example choreograph -- song.wav [--dancers N] [--seed S]
+//! cargo run --release --example choreograph -- song.wav [--style celtic|hiphop] [--dancers N] [--seed S]
 //!     [--relation unison|canon|call|variation|mirror] [--formation line|two-lines|circle|grid] [--out DIR]
 //! cargo run --release --example bake -- DIR/song.troupe song.wav        # bake it
 //! cargo run --release --example dance_report -- DIR/song.troupe song.wav  # judge it
@@ -19,10 +20,10 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use bevy_music_dance::audio::decode_song;
-use bevy_music_dance::choreo::generate::{Formation, GenerateOptions, Relation, generate};
+use bevy_music_dance::choreo::generate::{Formation, GenerateOptions, Relation, Style, generate};
 
-const USAGE: &str = "usage: choreograph SONG [--dancers N] [--seed S] [--relation unison|canon|call|variation|mirror] \
-                     [--formation line|two-lines|circle|grid] [--out DIR]";
+const USAGE: &str = "usage: choreograph SONG [--style celtic|hiphop] [--dancers N] [--seed S] \
+                     [--relation unison|canon|call|variation|mirror] [--formation line|two-lines|circle|grid] [--out DIR]";
 
 fn main() -> ExitCode {
     show::exit_code(run())
@@ -54,10 +55,8 @@ fn run() -> Result<(), String> {
             }
             "--out" => out = PathBuf::from(value()?),
             "--style" => {
-                let style = value()?;
-                if style != "celtic" {
-                    return Err(format!("the generator writes the celtic style (not {style}) so far"));
-                }
+                let name = value()?;
+                options.style = Style::from_name(&name).ok_or_else(|| format!("unknown style {name}\n{USAGE}"))?;
             }
             _ if song.is_none() && !arg.starts_with("--") => song = Some(PathBuf::from(arg)),
             _ => return Err(USAGE.into()),
@@ -77,8 +76,8 @@ fn run() -> Result<(), String> {
     let write = |path: &Path, text: &str| std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()));
     let troupe_path = out.join(format!("{stem}.troupe"));
     write(&troupe_path, &troupe.troupe)?;
-    for (file, text) in &troupe.dances {
-        write(&out.join(format!("{file}.dance")), text)?;
+    for (file, text) in &troupe.scripts {
+        write(&out.join(file), text)?;
     }
 
     let structure = &map.structure;
@@ -105,15 +104,32 @@ fn run() -> Result<(), String> {
             if choice.repeat { " (repeats its figures)" } else { "" },
             tiers.join(" ")
         );
+        let pieces = choice.figures.iter().flatten().map(|piece| piece.text());
+        println!("      moves: {}", move_names(pieces).join(", "));
     }
     println!(
-        "wrote {} and {} dance file(s) for {} dancers ({:?}, {:?}) in {:.2} ms",
+        "wrote {} and {} script(s) for {} dancers ({:?}, {:?}, {:?}) in {:.2} ms",
         troupe_path.display(),
-        troupe.dances.len(),
+        troupe.scripts.len(),
         options.dancers,
+        options.style,
         options.relation,
         options.formation,
         took.as_secs_f64() * 1000.0
     );
     Ok(())
+}
+
+/// The moves named in script statements (`SIDESTEP 2;`, `STRONG_BEAT HEADBOB: HeadCtrl, …;`),
+/// each once, in the order they first come.
+fn move_names<'a>(texts: impl Iterator<Item = &'a str>) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for statement in texts.flat_map(|text| text.split([';', ','])) {
+        let words = statement.split_whitespace().skip_while(|w| w.ends_with("_BEAT"));
+        let Some(name) = words.map(|w| w.trim_end_matches(':')).next() else { continue };
+        if !names.iter().any(|n| n == name) {
+            names.push(name.to_string());
+        }
+    }
+    names
 }

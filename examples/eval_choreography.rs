@@ -3,7 +3,8 @@
 //! dance at 60 fps and measures it, then prints one row per song and the means.
 //!
 //! ```text
-//! cargo run --release --example eval_choreography -- SONG... [--relation unison|canon|call|variation|mirror] [--dancers N]
+//! cargo run --release --example eval_choreography -- SONG... [--style celtic|hiphop]
+//!     [--relation unison|canon|call|variation|mirror] [--dancers N]
 //! ```
 //!
 //! Columns: script errors and warnings (resolver and compiler, idle spans included); the share
@@ -24,12 +25,12 @@ use std::process::ExitCode;
 
 use bevy_music_dance::analysis::eval::{f_measure, spearman};
 use bevy_music_dance::audio::decode_song;
-use bevy_music_dance::choreo::generate::{GenerateOptions, GeneratedTroupe, Relation, generate};
+use bevy_music_dance::choreo::generate::{GenerateOptions, GeneratedTroupe, Piece, Relation, Style, generate};
 use bevy_music_dance::choreo::style::StyleRegistry;
-use bevy_music_dance::choreo::{CompileSettings, PrimitiveRegistry, TimedMove, compile_troupe, idle_warnings};
+use bevy_music_dance::choreo::{CompileSettings, Compilers, TimedMove, compile_troupe, idle_warnings};
 use bevy_music_dance::export::{bake, measure};
 
-const USAGE: &str = "usage: eval_choreography SONG... [--relation unison|canon|call|variation|mirror] [--dancers N]";
+const USAGE: &str = "usage: eval_choreography SONG... [--style celtic|hiphop] [--relation unison|canon|call|variation|mirror] [--dancers N]";
 
 /// One song's figures.
 struct Row {
@@ -65,6 +66,7 @@ fn run() -> Result<(), String> {
                 options.relation = args.next().as_deref().and_then(Relation::from_name).ok_or(USAGE)?;
             }
             "--dancers" => options.dancers = args.next().and_then(|v| v.parse().ok()).ok_or(USAGE)?,
+            "--style" => options.style = args.next().as_deref().and_then(Style::from_name).ok_or(USAGE)?,
             _ if !arg.starts_with("--") => songs.push(PathBuf::from(arg)),
             _ => return Err(USAGE.into()),
         }
@@ -137,8 +139,8 @@ fn judge(song: &PathBuf, options: &GenerateOptions) -> Result<Row, String> {
 
     let styles = StyleRegistry::builtin();
     let plan = generated.resolve(&styles);
-    let registry = PrimitiveRegistry::celtic();
-    let characters = compile_troupe(&plan.value, &map, &registry, &CompileSettings::default());
+    let compilers = Compilers::builtin();
+    let characters = compile_troupe(&plan.value, &map, &compilers, &CompileSettings::default(), show::SEED);
     let mut problems = plan.diagnostics.len();
     for c in &characters {
         problems += c.warnings.len() + idle_warnings(&c.timeline, &map).len();
@@ -149,7 +151,7 @@ fn judge(song: &PathBuf, options: &GenerateOptions) -> Result<Row, String> {
     if plan.has_errors() {
         eprintln!("{}", plan.render_diagnostics());
     }
-    let slides = |m: &TimedMove| registry.get(&m.name).is_some_and(|p| p.slides_foot());
+    let slides = |m: &TimedMove| compilers.primitives.get(&m.name).is_some_and(|p| p.slides_foot());
     let loudness: Vec<f32> = map.structure.bars.iter().map(|b| b.loudness_db).collect();
     let mut worst = (1.0f64, f64::INFINITY, 1.0f64, 0.0f32, 0.0f32, 0.0f32, f64::INFINITY, 0usize);
     for c in &characters {
@@ -200,7 +202,7 @@ fn longest_run(moves: &[TimedMove]) -> usize {
 }
 
 /// Of the beats in sections that repeat an earlier label, the share danced with the same
-/// cells as the first section of that label danced at the same place (`None` when no section
+/// pieces (cells or grooves) as the first section of that label danced at the same place (`None` when no section
 /// repeats). Compared cell by cell from each phrase's start, so a repeat refitted to a phrase of
 /// another length counts for the part it shares.
 fn repeated_figures(generated: &GeneratedTroupe) -> Option<f64> {
@@ -211,8 +213,13 @@ fn repeated_figures(generated: &GeneratedTroupe) -> Option<f64> {
         };
         for (p, figure) in section.figures.iter().enumerate() {
             let Some(original) = first.figures.get(p % first.figures.len().max(1)) else { continue };
-            total += figure.iter().map(|c| c.beats).sum::<u32>();
-            same += figure.iter().zip(original).take_while(|(a, b)| a == b).map(|(c, _)| c.beats).sum::<u32>();
+            total += figure.iter().map(Piece::beats).sum::<u32>();
+            same += figure
+                .iter()
+                .zip(original)
+                .take_while(|(a, b)| a.text() == b.text())
+                .map(|(c, _)| c.beats())
+                .sum::<u32>();
         }
     }
     (total > 0).then(|| f64::from(same) / f64::from(total))
@@ -228,7 +235,7 @@ fn seeds_differ(
     let scripts: BTreeSet<String> = (1..=10)
         .map(|seed| {
             let g = generate(map, &generated.name, &GenerateOptions { seed, ..options.clone() });
-            g.dances.iter().map(|(_, text)| text.as_str()).collect::<Vec<_>>().concat()
+            g.scripts.iter().map(|(_, text)| text.as_str()).collect::<Vec<_>>().concat()
         })
         .collect();
     again == *generated && scripts.len() == 10

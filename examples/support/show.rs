@@ -10,8 +10,11 @@ use std::path::Path;
 use bevy_music_dance::analysis::{self, AnalysisSettings, BeatMap, parse_beat_list};
 use bevy_music_dance::audio::{Audio, decode_song};
 use bevy_music_dance::choreo::style::StyleRegistry;
-use bevy_music_dance::choreo::{CompileSettings, CompiledCharacter, PrimitiveRegistry, compile_troupe, idle_warnings};
+use bevy_music_dance::choreo::{CompileSettings, CompiledCharacter, Compilers, compile_troupe, idle_warnings};
 use bevy_music_dance::script::{FsSource, ResolveOptions, resolve_troupe};
+
+/// The seed of the RANDOM blocks of mapping scripts (the plugin's default seed).
+pub const SEED: u64 = 1;
 
 /// The song, its beats and every character's compiled dance.
 pub struct Show {
@@ -39,7 +42,7 @@ pub fn load(troupe: &Path, song: &Path) -> Result<Show, String> {
     if plan.has_errors() {
         return Err(format!("{troupe_name} has errors"));
     }
-    let characters = compile_troupe(&plan.value, &beats, &PrimitiveRegistry::celtic(), &CompileSettings::default());
+    let characters = compile_troupe(&plan.value, &beats, &Compilers::builtin(), &CompileSettings::default(), SEED);
     if characters.is_empty() {
         return Err(format!("{troupe_name} has no CHARACTER"));
     }

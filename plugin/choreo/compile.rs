@@ -14,7 +14,7 @@ use super::timeline::{TimedMove, Timeline};
 use crate::analysis::BeatMap;
 use crate::motion::track::{FootKey, Track};
 use crate::motion::{BodyDims, ControlId, FootControl, Side};
-use crate::script::{self, DancePlan, PartRef, PlannedMove, SourceLocation, StartGrid, TroupePlan};
+use crate::script::{self, DancePlan, PartRef, PlannedMove, SourceLocation, StartGrid};
 
 /// How a plan is turned into a timeline.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -76,17 +76,6 @@ pub struct Warning {
     pub origin: Vec<SourceLocation>,
     /// When, in song beats.
     pub beat: f64,
-}
-
-/// One compiled character of a troupe.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CompiledCharacter {
-    /// The number after `CHARACTER` in the master script.
-    pub id: u32,
-    /// The character's compiled dance.
-    pub timeline: Timeline,
-    /// What the compiler could not do as written for this character.
-    pub warnings: Vec<Warning>,
 }
 
 /// A move waiting to be laid down, with its absolute beats.
@@ -200,29 +189,6 @@ pub fn compile(
     }
     warnings.sort_by(|a, b| a.beat.total_cmp(&b.beat));
     (Timeline { moves, initial, dims, tracks, mirrored: settings.mirror }, warnings)
-}
-
-/// Compiles every character of a troupe, each with its own `DYNAMICS`, `OFFSET` and `MIRROR`.
-pub fn compile_troupe(
-    troupe: &TroupePlan,
-    beats: &BeatMap,
-    registry: &PrimitiveRegistry,
-    settings: &CompileSettings,
-) -> Vec<CompiledCharacter> {
-    troupe
-        .characters
-        .iter()
-        .map(|c| {
-            let settings = CompileSettings {
-                dynamics: c.dynamics,
-                offset_beats: settings.offset_beats + c.offset_beats,
-                mirror: settings.mirror != c.mirror,
-                ..settings.clone()
-            };
-            let (timeline, warnings) = compile(&c.dance, beats, registry, &settings);
-            CompiledCharacter { id: c.id, timeline, warnings }
-        })
-        .collect()
 }
 
 /// Places every segment on the beat grid and collects its moves in absolute beats.
@@ -476,27 +442,5 @@ mod tests {
         let (timeline, warnings) = run(&DancePlan { file: String::new(), segments: Vec::new() }, &beats);
         assert!(timeline.moves.is_empty() && warnings.is_empty() && timeline.end() == 0.0);
         assert_eq!(timeline.foot_state_at(3.0), timeline.initial);
-    }
-
-    #[test]
-    fn troupe_characters_use_their_own_dynamics_and_offset() {
-        let beats = BeatMap::constant_tempo(120.0, 10.0, 0.0, 4);
-        let mut map = beats.clone();
-        map.dynamics.levels.iter_mut().for_each(|l| *l = 5);
-        let character = |id, dynamics, offset_beats| crate::script::CharacterPlan {
-            id,
-            controls: Vec::new(),
-            dynamics,
-            style: "celtic".into(),
-            offset_beats,
-            mirror: false,
-            dance: dance(vec![planned("HOP", None, (0.0, 0.5))]),
-        };
-        let troupe = TroupePlan { characters: vec![character(1, true, 0.0), character(2, false, 2.0)] };
-        let compiled = compile_troupe(&troupe, &map, &PrimitiveRegistry::celtic(), &CompileSettings::default());
-        assert_eq!(compiled.len(), 2);
-        assert_eq!((compiled[0].id, compiled[0].timeline.moves[0].level), (1, 5));
-        assert_eq!(compiled[1].timeline.moves[0].level, 3);
-        assert!((compiled[1].timeline.moves[0].start - 1.0).abs() < 1e-9, "two beats later at 120 BPM");
     }
 }

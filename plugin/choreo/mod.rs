@@ -8,12 +8,14 @@ pub mod groove;
 pub mod primitives;
 pub mod style;
 mod timeline;
+mod troupe;
 
 #[cfg(test)]
 mod tests;
 
-pub use compile::{CompileSettings, CompiledCharacter, Warning, compile, compile_troupe, idle_warnings};
+pub use compile::{CompileSettings, Warning, compile, idle_warnings};
 pub use foot_state::{FootState, PlantedFoot};
 pub use groove::{GrooveSettings, GrooveTimeline, compile_groove};
 pub use primitives::{LegRule, MoveContext, PrimitiveMotion, PrimitiveRegistry, Tracks};
 pub use timeline::{SampleCursor, TimedMove, Timeline};
+pub use troupe::{CompiledCharacter, Compilers, compile_character, compile_troupe};

@@ -15,8 +15,8 @@ use super::styles::SharedStyles;
 use crate::asset_file::{AssetReadError, read_asset_file};
 use crate::choreo::style::{StyleCatalog, StyleRegistry};
 use crate::script::{
-    DancePlan, GroovePlan, MappingEntry, MemorySource, ResolveOptions, Resolved, TroupePlan, parse_troupe,
-    resolve_dance, resolve_groove, resolve_troupe, sibling_candidates,
+    DancePlan, GroovePlan, HIPHOP_STYLE, MappingEntry, MemorySource, ResolveOptions, Resolved, TroupePlan,
+    parse_troupe, resolve_dance, resolve_groove, resolve_troupe, sibling_candidates,
 };
 
 /// A resolved master script: every character with its resolved dance.
@@ -108,7 +108,7 @@ impl StandaloneScript for GrooveScript {
     const EXTENSION: &'static str = "groove";
 
     fn resolve(file: &str, text: &str, styles: &StyleRegistry) -> Resolved<GroovePlan> {
-        let style = styles.get("hiphop").cloned().unwrap_or_else(StyleCatalog::hiphop);
+        let style = styles.get(HIPHOP_STYLE).cloned().unwrap_or_else(StyleCatalog::hiphop);
         resolve_groove(file, text, &style)
     }
 

@@ -15,7 +15,7 @@ use super::{
 };
 use crate::MusicDanceSettings;
 use crate::analysis::BeatMap;
-use crate::choreo::generate::{GenerateOptions, Relation, generate};
+use crate::choreo::generate::{GenerateOptions, Relation, Style, generate};
 use crate::choreo::groove::SceneMotion;
 use crate::choreo::primitives::hiphop::GrooveRegistry;
 use crate::choreo::style::StyleRegistry;
@@ -46,13 +46,20 @@ enum ScriptId {
     Dance(AssetId<DanceScript>),
     Groove(AssetId<GrooveScript>),
     /// A generated troupe's character: the options that decide its scripts, and the character.
-    Generated((u64, u32, Relation), u32),
+    Generated((u64, u32, Relation, Style), u32),
 }
 
 /// A plan to compile: a sequence (Celtic compiler) or a mapping (groove compiler).
 enum Plan<'a> {
     Dance(&'a DancePlan),
     Groove(&'a GroovePlan),
+}
+
+impl<'a> Plan<'a> {
+    /// What a character of a master script dances: its mapping script, else its sequence.
+    fn of(c: &'a CharacterPlan) -> Self {
+        c.groove.as_ref().map_or(Plan::Dance(&c.dance), Plan::Groove)
+    }
 }
 
 /// Where a dancer's plan comes from: a loaded script (with its `DYNAMICS:` and `OFFSET:`), or
@@ -160,14 +167,7 @@ fn generate_and_compile(
 ) -> Option<Compiled> {
     let troupe = generate(beat_map, "generated", options).resolve(&registries.styles).value;
     let c = troupe.characters.iter().find(|c| c.id == character)?;
-    Some(compile_plan(
-        Plan::Dance(&c.dance),
-        ScriptSettings::of(c),
-        beat_map,
-        &registries.primitives,
-        &registries.grooves,
-        own,
-    ))
+    Some(compile_plan(Plan::of(c), ScriptSettings::of(c), beat_map, &registries.primitives, &registries.grooves, own))
 }
 
 impl TimelineCache {
@@ -266,7 +266,7 @@ pub(crate) fn assign_timelines(
             DanceSource::Troupe { troupe, character } => {
                 let Some(troupe_asset) = troupes.get(troupe) else { continue };
                 let Some(c) = troupe_asset.plan.characters.iter().find(|c| c.id == *character) else { continue };
-                let plan = PlanSource::Script(Plan::Dance(&c.dance), ScriptSettings::of(c));
+                let plan = PlanSource::Script(Plan::of(c), ScriptSettings::of(c));
                 (ScriptId::Character(troupe.id(), *character), plan)
             }
             DanceSource::Dance(dance) => {

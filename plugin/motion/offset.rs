@@ -267,7 +267,7 @@ impl OffsetTracks {
         for side in Side::BOTH {
             let f = o[control_index(ControlId::leg(side))];
             let foot = controls.foot_mut(side);
-            foot.position += Quat::from_rotation_y(foot.yaw) * f.translation;
+            foot.position += Quat::from_rotation_y(foot.yaw) * (f.translation + onto_heel(f.pitch, dims));
             foot.yaw += f.yaw;
             foot.pitch += f.pitch;
             foot.knee_out += f.roll;
@@ -293,6 +293,18 @@ impl OffsetTracks {
             rise_onto_toes(controls, dims);
         }
     }
+}
+
+/// Where a foot's ball goes, in the foot's frame, when the foot is tipped by `pitch`: a foot
+/// tipped toes up (`pitch < 0`) rocks back onto its heel, which stays where it is, at every
+/// angle on the way (a heel raise, `pitch > 0`, turns about the ball, which stays put).
+fn onto_heel(pitch: f32, dims: &BodyDims) -> Vec3 {
+    if pitch >= 0.0 {
+        return Vec3::ZERO;
+    }
+    let heel_to_ball = dims.heel_back + dims.ball_forward;
+    let (sin, cos) = (-pitch).sin_cos();
+    Vec3::new(0.0, heel_to_ball * sin, -heel_to_ball * (1.0 - cos))
 }
 
 /// The arm control of a side.

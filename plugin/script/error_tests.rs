@@ -335,14 +335,29 @@ fn master_script_errors() {
         Error,
         2,
         22,
-        "cannot find the dance file gone (tried gone.dance, gone.txt, gone)",
+        "cannot find the dance file gone (tried gone.dance, gone.txt, gone.groove, gone)",
     );
     only(
         &troupe("CHARACTER 1;\nMAPPING CHARACTER 1: a, R: nope;", &a),
         Error,
         2,
         28,
-        "cannot find the routine file nope (tried nope.dance, nope.txt, nope)",
+        "cannot find the routine file nope (tried nope.dance, nope.txt, nope.groove, nope)",
+    );
+    let groove = [("a.dance", "HOP;"), ("beats.groove", "START BAR 1 STRONG_BEAT HEADBOB: HeadCtrl;")];
+    only(
+        &troupe("CHARACTER 1;\nMAPPING CHARACTER 1: a, R: beats;", &groove),
+        Error,
+        2,
+        28,
+        "beats.groove is a mapping script: a routine is a sequence script (.dance or .txt)",
+    );
+    only(
+        &troupe("CHARACTER 1;\nMAPPING CHARACTER 1: beats;", &groove),
+        Error,
+        2,
+        22,
+        "beats.groove is a hip-hop mapping script: give CHARACTER 1 `STYLE: hiphop` to dance it",
     );
     let d = only(
         &troupe("CHARACTER 1 LEFTLGE: x;\nMAPPING CHARACTER 1: a;", &a),

@@ -50,7 +50,7 @@ pub use plan::{
 pub use report::{Timebase, dance_lines, dance_report, groove_report, troupe_report};
 pub use resolve_dance::{DanceResolver, MAX_SUB_MOVEMENTS, REST_BEATS, ResolveOptions, UserRoutine};
 pub use resolve_groove::resolve_groove;
-pub use resolve_troupe::{BODY_KEYS, DEFAULT_STYLE, SETTING_KEYS, resolve_troupe};
+pub use resolve_troupe::{BODY_KEYS, DEFAULT_STYLE, HIPHOP_STYLE, SETTING_KEYS, resolve_troupe};
 pub use source::{FsSource, MemorySource, SourceProvider, read_sibling, sibling_candidates};
 pub use timing::{
     IdleSpan, LineSpan, OFF_GRID_BEATS, PlacedSegment, StartGrid, SyncReport, SyncRow, idle_spans, line_spans,

@@ -5,6 +5,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::groove_plan::GroovePlan;
+
 /// Where in which file something was written (1-based line and column).
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct SourceLocation {
@@ -43,8 +45,12 @@ pub struct CharacterPlan {
     /// `MIRROR: on|off` (extension): the dance seen in a mirror, left and right swapped.
     #[serde(default)]
     pub mirror: bool,
-    /// The character's sequence script, resolved.
+    /// The character's sequence script, resolved (no segments when it dances a mapping script).
     pub dance: DancePlan,
+    /// The hip-hop mapping script (`.groove`) the character dances instead of a sequence,
+    /// resolved (`STYLE: hiphop`).
+    #[serde(default)]
+    pub groove: Option<GroovePlan>,
 }
 
 fn default_style() -> String {

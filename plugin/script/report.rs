@@ -113,12 +113,9 @@ pub fn dance_report(plan: &DancePlan, time: &Timebase) -> (String, Vec<Diagnosti
 pub fn troupe_report(plan: &TroupePlan, time: &Timebase) -> (String, Vec<Diagnostic>) {
     let mut out = String::new();
     let mut all_warnings: Vec<Diagnostic> = Vec::new();
-    let mut dancers = Vec::new();
+    // The sync report compares the lines of the characters dancing sequence scripts.
+    let (mut ids, mut dancers): (Vec<u32>, Vec<Vec<LineSpan>>) = (Vec::new(), Vec::new());
     for c in &plan.characters {
-        let (spans, warnings) = dance_lines(&c.dance, c.offset_beats, time);
-        add_new(&mut all_warnings, warnings);
-        let (idle, idle_warnings) = idle(&format!("character {}", c.id), &c.dance, &spans, time);
-        add_new(&mut all_warnings, idle_warnings);
         let mut title = format!("CHARACTER {} ({}, style {}", c.id, c.dance.file, c.style);
         if c.offset_beats != 0.0 {
             let _ = write!(title, ", offset {} beats", c.offset_beats);
@@ -127,19 +124,34 @@ pub fn troupe_report(plan: &TroupePlan, time: &Timebase) -> (String, Vec<Diagnos
             title.push_str(", mirrored");
         }
         title.push(')');
+        if let Some(groove) = &c.groove {
+            // A mapping script's moves fall where the music has its attributes: its intervals
+            // are what the script says (where it stands still, only the compiler knows).
+            let _ = writeln!(out, "{title}");
+            groove_report(groove, time).lines().skip(1).for_each(|line| {
+                let _ = writeln!(out, "{line}");
+            });
+            out.push('\n');
+            continue;
+        }
+        let (spans, warnings) = dance_lines(&c.dance, c.offset_beats, time);
+        add_new(&mut all_warnings, warnings);
+        let (idle, idle_warnings) = idle(&format!("character {}", c.id), &c.dance, &spans, time);
+        add_new(&mut all_warnings, idle_warnings);
         write_lines(&mut out, &title, &spans, &idle, time);
         out.push('\n');
+        ids.push(c.id);
         dancers.push(spans);
     }
-    if plan.characters.len() > 1 {
-        write_sync(&mut out, plan, &dancers);
+    if dancers.len() > 1 {
+        write_sync(&mut out, &ids, &dancers);
     }
     (out, all_warnings)
 }
 
-fn write_sync(out: &mut String, plan: &TroupePlan, dancers: &[Vec<LineSpan>]) {
+fn write_sync(out: &mut String, ids: &[u32], dancers: &[Vec<LineSpan>]) {
     let report = sync_report(dancers);
-    let names: Vec<String> = plan.characters.iter().map(|c| format!("CHARACTER {}", c.id)).collect();
+    let names: Vec<String> = ids.iter().map(|id| format!("CHARACTER {id}")).collect();
     let _ = writeln!(out, "sync, row by row (line: end beat):");
     let _ = writeln!(out, "  row  {}", names.iter().map(|n| format!("{n:>16}")).collect::<String>());
     for row in &report.rows {

@@ -6,9 +6,11 @@ use std::collections::{BTreeMap, HashMap, HashSet};
 use super::Resolved;
 use super::ast::{CharacterDecl, MappingEntry, Spanned};
 use super::diagnostic::{Diagnostic, SourceFile, suggest};
+use super::groove_plan::GroovePlan;
 use super::parse_troupe::parse_troupe;
 use super::plan::{CharacterPlan, DancePlan, TroupePlan};
 use super::resolve_dance::{DanceResolver, ResolveOptions, UserRoutine};
+use super::resolve_groove::resolve_groove;
 use super::source::{SourceProvider, read_sibling, sibling_candidates};
 use crate::choreo::style::StyleRegistry;
 
@@ -32,9 +34,17 @@ pub const BODY_KEYS: [&str; 11] = [
 pub const SETTING_KEYS: [&str; 4] = ["DYNAMICS", "STYLE", "OFFSET", "MIRROR"];
 /// The style a character dances when it names none.
 pub const DEFAULT_STYLE: &str = "celtic";
+/// The style whose characters dance a mapping script (`.groove`) instead of a sequence.
+pub const HIPHOP_STYLE: &str = "hiphop";
+
+/// Whether a file a master script maps is a hip-hop mapping script.
+fn is_mapping(path: &str) -> bool {
+    path.ends_with(".groove")
+}
 
 /// Parses and resolves a master script. Files it names are read through `provider`, relative
-/// to `file` (`NAME.dance`, then `NAME.txt`, then `NAME`). Every file read is in
+/// to `file` (`NAME.dance`, then `NAME.txt`, then `NAME.groove`, then `NAME`); a character of
+/// the hip-hop style may map a `.groove` mapping script. Every file read is in
 /// [`Resolved::sources`], for rendering diagnostics.
 pub fn resolve_troupe(
     file: &str,
@@ -68,6 +78,10 @@ pub fn resolve_troupe(
                     continue;
                 }
                 match read_sibling(provider, file, &routine_file.value) {
+                    Some((path, _)) if is_mapping(&path) => diagnostics.push(src.error(
+                        routine_file.span,
+                        format!("{path} is a mapping script: a routine is a sequence script (.dance or .txt)"),
+                    )),
                     Some((path, body)) => {
                         sources.insert(path.clone(), body.clone());
                         routines.insert(key.clone(), UserRoutine { name: key, path, text: body });
@@ -80,6 +94,7 @@ pub fn resolve_troupe(
 
     let mut resolvers: HashMap<String, DanceResolver> = HashMap::new();
     let mut resolved: HashMap<(String, String), DancePlan> = HashMap::new();
+    let mut grooves: HashMap<String, GroovePlan> = HashMap::new();
     let mut characters = Vec::new();
     let mut seen = HashSet::new();
     for decl in &ast.characters {
@@ -100,6 +115,27 @@ pub fn resolve_troupe(
             diagnostics.push(missing_file(&src, file, dance_name, "dance"));
             continue;
         };
+        if is_mapping(&path) {
+            let hiphop = registry.get(HIPHOP_STYLE).filter(|_| character.style == HIPHOP_STYLE);
+            let Some(style) = hiphop else {
+                let msg = format!(
+                    "{path} is a hip-hop mapping script: give CHARACTER {} `STYLE: {HIPHOP_STYLE}` to dance it",
+                    decl.id.value
+                );
+                diagnostics.push(src.error(dance_name.span, msg));
+                continue;
+            };
+            let groove = grooves.entry(path.clone()).or_insert_with(|| {
+                let r = resolve_groove(&path, &body, style);
+                diagnostics.extend(r.diagnostics);
+                sources.insert(path.clone(), body);
+                r.value
+            });
+            character.dance.file = path;
+            character.groove = Some(groove.clone());
+            characters.push(character);
+            continue;
+        }
         let key = (path.clone(), character.style.clone());
         if !resolved.contains_key(&key) {
             let Some(style) = registry.get(&character.style) else { continue };
@@ -144,6 +180,7 @@ fn character_settings(
         offset_beats: 0.0,
         mirror: false,
         dance: DancePlan { file: String::new(), segments: Vec::new() },
+        groove: None,
     };
     let mut keys = HashSet::new();
     let mut ok = true;

@@ -56,12 +56,13 @@ impl SourceProvider for MemorySource {
 }
 
 /// The paths a `NAME` written in `referrer` may mean, in the order they are tried: `NAME.dance`,
-/// `NAME.txt` (the thesis's convention) and `NAME` as written, each in the referrer's folder.
-/// Paths use `/` and have `dir/..` pairs folded (`troupes/../dances/x` → `dances/x`).
-pub fn sibling_candidates(referrer: &str, name: &str) -> [String; 3] {
+/// `NAME.txt` (the thesis's convention), `NAME.groove` (a hip-hop mapping script) and `NAME` as
+/// written, each in the referrer's folder. Paths use `/` and have `dir/..` pairs folded
+/// (`troupes/../dances/x` → `dances/x`).
+pub fn sibling_candidates(referrer: &str, name: &str) -> [String; 4] {
     let dir = Path::new(referrer).parent().unwrap_or(Path::new(""));
     let join = |file: String| fold_parents(&dir.join(file).to_string_lossy().replace('\\', "/"));
-    [join(format!("{name}.dance")), join(format!("{name}.txt")), join(name.to_string())]
+    [join(format!("{name}.dance")), join(format!("{name}.txt")), join(format!("{name}.groove")), join(name.to_string())]
 }
 
 /// Folds `a/..` and drops `.` components, lexically (no file system access).
@@ -91,13 +92,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn names_resolve_dance_then_txt_then_as_written() {
+    fn names_resolve_dance_then_txt_then_groove_then_as_written() {
         assert_eq!(
             sibling_candidates("shows/reel.troupe", "left"),
-            ["shows/left.dance".to_string(), "shows/left.txt".to_string(), "shows/left".to_string()]
+            ["shows/left.dance", "shows/left.txt", "shows/left.groove", "shows/left"].map(String::from)
         );
         assert_eq!(sibling_candidates("a/troupes/r.troupe", "../dances/x")[0], "a/dances/x.dance");
-        assert_eq!(sibling_candidates("/abs/r.troupe", "./../../x")[2], "/x");
+        assert_eq!(sibling_candidates("/abs/r.troupe", "./../../x")[3], "/x");
         assert_eq!(sibling_candidates("r.troupe", "../x")[1], "../x.txt");
         let mem = MemorySource::new().with("a/x.txt", "HOP;").with("a/x", "WAIT;");
         assert_eq!(read_sibling(&mem, "a/m.troupe", "x").map(|(p, _)| p).as_deref(), Some("a/x.txt"));

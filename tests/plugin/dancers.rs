@@ -453,7 +453,7 @@ fn each_dancer_follows_its_own_song_and_the_rest_follow_the_first() {
 
 #[test]
 fn dancers_with_no_script_dance_what_the_generator_writes_for_their_song() {
-    use bevy_music_dance::choreo::generate::{GenerateOptions, Relation};
+    use bevy_music_dance::choreo::generate::{GenerateOptions, Relation, Style};
 
     let mut app = app();
     let server = app.world().resource::<AssetServer>().clone();
@@ -462,7 +462,9 @@ fn dancers_with_no_script_dance_what_the_generator_writes_for_their_song() {
     let auto: Vec<Entity> = (0..2).map(|_| app.world_mut().spawn(Dancer::auto()).id()).collect();
     let canon = GenerateOptions { dancers: 2, relation: Relation::Canon { beats: 2 }, ..default() };
     let second = app.world_mut().spawn(Dancer::generated(canon, 2)).id();
-    let all: Vec<Entity> = auto.iter().copied().chain([second]).collect();
+    let hiphop = GenerateOptions { dancers: 1, style: Style::HipHop, ..default() };
+    let groover = app.world_mut().spawn(Dancer::generated(hiphop, 1)).id();
+    let all: Vec<Entity> = auto.iter().copied().chain([second, groover]).collect();
     let posed = |app: &App, d: Entity| app.world().get::<Choreography>(d).unwrap().timeline().is_some();
     // The dances are written on the async compute pool: the frame that starts them poses nobody.
     let generating = |app: &App| app.world().resource::<bevy_music_dance::dance::TimelineCache>().is_generating();
@@ -489,6 +491,12 @@ fn dancers_with_no_script_dance_what_the_generator_writes_for_their_song() {
     let late = timeline(&app, second);
     assert!((map.beat_at(late.moves[0].start) - map.beat_at(dance.moves[0].start) - 2.0).abs() < 1e-6);
     assert!(app.world().resource::<bevy_music_dance::dance::ScriptErrors>().warnings.is_empty());
+    // The hip-hop dancer dances the mapping script written for the song, from its first beat,
+    // with the props a groove dancer carries.
+    let groove = timeline(&app, groover);
+    assert!(groove.moves.iter().all(|m| !dance.moves.iter().any(|c| c.name == m.name)), "no Celtic move");
+    assert!((groove.moves[0].start - first).abs() < 1e-6);
+    assert!(app.world().get::<bevy_music_dance::dance::DanceProps>(groover).is_some());
     // On another song, it dances a dance written for that song.
     let other = app
         .world_mut()

@@ -1,16 +1,20 @@
 //! Writing a dance for a song nobody scripted: from a beat map and its structure to a `.troupe`
-//! master script and the `.dance` files it maps, in the notation a person writes, so the result
-//! can be read, edited and checked like any other script. Pure: no bevy types.
+//! master script and the scripts it maps (`.dance` sequences for the Celtic style, `.groove`
+//! mappings for hip-hop), in the notation a person writes, so the result can be read, edited and
+//! checked like any other script. Pure: no bevy types.
 //!
 //! Rules it follows: every phrase of the song gets a figure pinned to its first bar
 //! (`START BAR n`), so the dance covers the song from its first beat to its last and stays on
 //! the grid through tempo changes; a section that repeats an earlier one (the same label)
-//! repeats its figures; each phrase's energy picks the tier of its moves (heel work when soft,
-//! travelling steps when steady, jumps and turns when loud); the moves are [`cells`] that each
-//! leave the dancer on its spot with the same foot in front, so the foot rules hold and the
-//! dancers stay in formation; no cell follows itself. The same seed gives the same bytes.
+//! repeats its figures; each bar's energy picks the tier of its moves (heel work or a head bob
+//! when soft, travelling steps or a bounce when steady, jumps, turns or the whole body when
+//! loud). A Celtic figure is made of [`cells`] that each leave the dancer on its spot with the
+//! same foot in front, so the foot rules hold and the dancers stay in formation; a hip-hop
+//! figure of [`grooves`], one every two bars, each an interval of the mapping script. No piece
+//! follows itself. The same seed gives the same bytes.
 
 pub mod cells;
+pub mod grooves;
 #[cfg(test)]
 mod tests;
 
@@ -19,6 +23,7 @@ use std::fmt::Write as _;
 use serde::{Deserialize, Serialize};
 
 use cells::{CELTIC, Cell, Tier};
+use grooves::{Groove, HIPHOP};
 
 use crate::analysis::BeatMap;
 use crate::analysis::structure::{PHRASE_BARS, Phrase, Section};
@@ -26,14 +31,112 @@ use crate::choreo::style::StyleRegistry;
 use crate::script::{MemorySource, ResolveOptions, Resolved, TroupePlan, resolve_troupe};
 use crate::synth::Noise;
 
-/// Every cell's share of the choice on top of its Beat Align Score.
+/// Every piece's share of the choice on top of its Beat Align Score.
 const BASE_WEIGHT: f32 = 0.05;
-/// The joint speeds (m/s) the calmest and the liveliest bars call for.
-const SPEED_RANGE: (f32, f32) = (0.15, 1.5);
-/// How far (in natural log units) a cell's speed may be from the bar's before it is rarely chosen.
+/// How far (in natural log units) a piece's speed may be from the bar's before it is rarely chosen.
 const SPEED_TOLERANCE: f32 = 0.5;
-/// How often a bar takes a cell of a neighbouring tier, for variety.
+/// How often a bar takes a piece of a neighbouring tier, for variety.
 const NEIGHBOUR_TIER: f32 = 0.1;
+/// How many bars a hip-hop groove is danced for before the next one.
+const GROOVE_BARS: usize = 2;
+
+/// The style a generated troupe dances.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Style {
+    /// Celtic step dance (thesis ch. 5): `.dance` sequence scripts.
+    #[default]
+    Celtic,
+    /// Hip-hop (thesis ch. 4): `.groove` mapping scripts, the music placing every move.
+    HipHop,
+}
+
+impl Style {
+    /// The names a command line gives the styles.
+    pub const NAMES: &'static str = "celtic|hiphop";
+
+    /// The style named `name` ([`Style::NAMES`]).
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "celtic" => Some(Style::Celtic),
+            "hiphop" => Some(Style::HipHop),
+            _ => None,
+        }
+    }
+
+    /// The joint speeds (m/s) the calmest and the liveliest bars call for: the range of the
+    /// style's pieces.
+    fn speed_range(self) -> (f32, f32) {
+        match self {
+            Style::Celtic => (0.15, 1.5),
+            Style::HipHop => (0.013, 0.35),
+        }
+    }
+
+    /// The extension of the scripts the troupe maps.
+    fn extension(self) -> &'static str {
+        match self {
+            Style::Celtic => "dance",
+            Style::HipHop => "groove",
+        }
+    }
+}
+
+/// One piece of a figure: a Celtic cell, or a hip-hop groove danced for a few bars.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Piece {
+    /// A run of Celtic moves.
+    Cell(&'static Cell),
+    /// A groove's mappings from the first of its bars to the next piece.
+    Groove {
+        /// The mappings.
+        groove: &'static Groove,
+        /// How many bars it lasts.
+        bars: u32,
+        /// How many beats those bars have.
+        beats: u32,
+    },
+}
+
+impl Piece {
+    /// Its length in beats.
+    pub fn beats(&self) -> u32 {
+        match self {
+            Piece::Cell(cell) => cell.beats,
+            Piece::Groove { beats, .. } => *beats,
+        }
+    }
+
+    /// Its moves in the script's notation.
+    pub fn text(&self) -> &'static str {
+        match self {
+            Piece::Cell(cell) => cell.text,
+            Piece::Groove { groove, .. } => groove.text,
+        }
+    }
+
+    /// The music it suits.
+    pub fn tier(&self) -> Tier {
+        match self {
+            Piece::Cell(cell) => cell.tier(),
+            Piece::Groove { groove, .. } => groove.tier(),
+        }
+    }
+
+    fn speed(&self) -> f32 {
+        match self {
+            Piece::Cell(cell) => cell.speed,
+            Piece::Groove { groove, .. } => groove.speed,
+        }
+    }
+
+    fn beat_align(&self, triple: bool) -> f32 {
+        match self {
+            Piece::Cell(cell) => cell.beat_align,
+            Piece::Groove { groove, .. } if triple => groove.triple_align,
+            Piece::Groove { groove, .. } => groove.beat_align,
+        }
+    }
+}
 
 /// How the dancers of a troupe relate to each other.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -100,18 +203,28 @@ pub struct GenerateOptions {
     pub formation: Formation,
     /// Metres between neighbouring places.
     pub spacing: f32,
+    /// The style they dance.
+    #[serde(default)]
+    pub style: Style,
 }
 
 impl GenerateOptions {
     /// What decides the scripts (not the places): equal keys, equal scripts for the same song.
-    pub fn script_key(&self) -> (u64, u32, Relation) {
-        (self.seed, self.dancers.max(1), self.relation)
+    pub fn script_key(&self) -> (u64, u32, Relation, Style) {
+        (self.seed, self.dancers.max(1), self.relation, self.style)
     }
 }
 
 impl Default for GenerateOptions {
     fn default() -> Self {
-        Self { dancers: 4, seed: 1, relation: Relation::Unison, formation: Formation::Line, spacing: 1.5 }
+        Self {
+            dancers: 4,
+            seed: 1,
+            relation: Relation::Unison,
+            formation: Formation::Line,
+            spacing: 1.5,
+            style: Style::Celtic,
+        }
     }
 }
 
@@ -120,10 +233,11 @@ impl Default for GenerateOptions {
 pub struct GeneratedTroupe {
     /// The name its files are named after (`<name>.troupe`).
     pub name: String,
-    /// The `.troupe` master script, mapping each character to its `.dance` file.
+    /// The `.troupe` master script, mapping each character to its script.
     pub troupe: String,
-    /// Each `.dance` file: its name (without extension, as the troupe maps it) and its text.
-    pub dances: Vec<(String, String)>,
+    /// Each script the troupe maps: its file name (`x.dance` or `x.groove`, beside the troupe)
+    /// and its text.
+    pub scripts: Vec<(String, String)>,
     /// Each dancer's place on the stage, metres (x across, z towards the audience).
     pub places: Vec<[f32; 2]>,
     /// What each section got.
@@ -141,44 +255,49 @@ pub struct SectionChoice {
     pub tiers: Vec<Tier>,
     /// Whether it repeats the figures of an earlier section with its label.
     pub repeat: bool,
-    /// Each phrase's figure (the first dance's): its cells in order.
-    pub figures: Vec<Vec<Cell>>,
+    /// Each phrase's figure (the first dance's): its pieces in order.
+    pub figures: Vec<Vec<Piece>>,
 }
 
 impl GeneratedTroupe {
-    /// The troupe resolved as the plugin resolves a `.troupe` file with its `.dance` files beside
-    /// it: the plan to compile, with every diagnostic (there should be none).
+    /// The troupe resolved as the plugin resolves a `.troupe` file with its scripts beside it:
+    /// the plan to compile, with every diagnostic (there should be none).
     pub fn resolve(&self, styles: &StyleRegistry) -> Resolved<TroupePlan> {
         let troupe_file = format!("{}.troupe", self.name);
-        let source = self
-            .dances
-            .iter()
-            .fold(MemorySource::new(), |source, (file, text)| source.with(format!("{file}.dance"), text.clone()));
+        let source =
+            self.scripts.iter().fold(MemorySource::new(), |source, (file, text)| source.with(file, text.clone()));
         resolve_troupe(&troupe_file, &self.troupe, &source, styles, ResolveOptions::default())
     }
 }
 
-/// One phrase's figure: the cells that fill it.
-type Figure = Vec<&'static Cell>;
+/// One phrase's figure: the pieces that fill it.
+type Figure = Vec<Piece>;
 
 /// Writes a troupe for `map` (analysed with its structure). `name` names the files.
 pub fn generate(map: &BeatMap, name: &str, options: &GenerateOptions) -> GeneratedTroupe {
     let dancers = options.dancers.max(1);
+    let style = options.style;
     let layout = Layout::of(map);
     let parts: Vec<(String, Vec<Figure>)> = match options.relation {
         Relation::Unison | Relation::Canon { .. } | Relation::Mirror => {
-            vec![(format!("{name}_dance"), figures(&layout, options.seed))]
+            vec![(format!("{name}_dance"), figures(&layout, style, options.seed))]
         }
         Relation::Variation => (1..=dancers)
-            .map(|d| (format!("{name}_dancer{d}"), figures(&layout, options.seed.wrapping_add(u64::from(d) * 7919))))
+            .map(|d| {
+                let seed = options.seed.wrapping_add(u64::from(d) * 7919);
+                (format!("{name}_dancer{d}"), figures(&layout, style, seed))
+            })
             .collect(),
         Relation::CallAndResponse => {
-            let lead = figures(&layout, options.seed);
-            let (call, response) = call_and_response(&lead, &layout);
+            let lead = figures(&layout, style, options.seed);
+            let (call, response) = call_and_response(&lead, &layout, style);
             vec![(format!("{name}_lead"), call), (format!("{name}_group"), response)]
         }
     };
-    let dances = parts.iter().map(|(file, figures)| (file.clone(), dance_text(&layout, figures, map))).collect();
+    let scripts = parts
+        .iter()
+        .map(|(file, figures)| (format!("{file}.{}", style.extension()), script_text(&layout, figures, map, style)))
+        .collect();
     let file_of = |dancer: u32| -> String {
         match options.relation {
             Relation::Variation => parts[(dancer - 1) as usize].0.clone(),
@@ -193,7 +312,7 @@ pub fn generate(map: &BeatMap, name: &str, options: &GenerateOptions) -> Generat
         _ => 0,
     };
     let mirrored = |dancer: u32| options.relation == Relation::Mirror && dancer > dancers.div_ceil(2);
-    let troupe = troupe_text(name, dancers, file_of, offset, mirrored);
+    let troupe = troupe_text(name, dancers, style, file_of, offset, mirrored);
     let first_figures = &parts[0].1;
     let sections = layout
         .sections
@@ -203,11 +322,11 @@ pub fn generate(map: &BeatMap, name: &str, options: &GenerateOptions) -> Generat
             start: map.seconds_at(map.bar_start(s.section.first_bar)),
             tiers: s.phrases.iter().map(|&p| tier_of(&first_figures[p])).collect(),
             repeat: s.repeats.is_some(),
-            figures: s.phrases.iter().map(|&p| first_figures[p].iter().map(|&&c| c).collect()).collect(),
+            figures: s.phrases.iter().map(|&p| first_figures[p].clone()).collect(),
         })
         .collect();
     let places = places(dancers, options.formation, options.spacing);
-    GeneratedTroupe { name: name.to_string(), troupe, dances, places, sections }
+    GeneratedTroupe { name: name.to_string(), troupe, scripts, places, sections }
 }
 
 /// The song's phrases and sections as the generator walks them.
@@ -222,11 +341,13 @@ struct PhraseSlot {
     bars: Vec<BarSlot>,
 }
 
-/// One bar: how many beats it has, how much is going on in the music there (0..=1).
+/// One bar: how many beats it has, how much is going on in the music there (0..=1), and
+/// whether two of its weak beats follow each other (3/4 and other odd metres).
 #[derive(Clone, Copy)]
 struct BarSlot {
     beats: u32,
     energy: f32,
+    weak_in_a_row: bool,
 }
 
 impl PhraseSlot {
@@ -263,9 +384,14 @@ impl Layout {
         };
         // The last bar ends with the song's last beat.
         let end = map.beats.len() as f64;
-        let bar = |b: u32| BarSlot {
-            beats: (map.bar_start(b + 1).min(end) - map.bar_start(b)).round().max(1.0) as u32,
-            energy: structure.bars.get(b as usize).map_or(0.5, |info| info.energy),
+        let bar = |b: u32| {
+            let (first, next) = (map.bar_start(b), map.bar_start(b + 1).min(end));
+            let weak = |k: usize| map.beats.get(k).is_some_and(|beat| !beat.strong);
+            BarSlot {
+                beats: (next - first).round().max(1.0) as u32,
+                energy: structure.bars.get(b as usize).map_or(0.5, |info| info.energy),
+                weak_in_a_row: (first as usize..next as usize).any(|k| weak(k) && weak(k + 1)),
+            }
         };
         let slots: Vec<PhraseSlot> = phrases
             .iter()
@@ -289,7 +415,7 @@ impl Layout {
 /// A figure for every phrase: new material for a new label, the earlier section's figures for
 /// a repeated one (phrase by phrase, cycling if it is longer, [`refit`] where a phrase's length
 /// differs).
-fn figures(layout: &Layout, seed: u64) -> Vec<Figure> {
+fn figures(layout: &Layout, style: Style, seed: u64) -> Vec<Figure> {
     let mut dice = Noise::new(seed);
     let mut out: Vec<Figure> = vec![Vec::new(); layout.phrases.len()];
     for section in &layout.sections {
@@ -297,8 +423,8 @@ fn figures(layout: &Layout, seed: u64) -> Vec<Figure> {
             let phrase = &layout.phrases[p];
             let earlier = section.repeats.map(|s| &layout.sections[s].phrases).filter(|e| !e.is_empty());
             out[p] = match earlier {
-                Some(earlier) => refit(&out[earlier[k % earlier.len()]], phrase, &mut dice),
-                None => new_figure(&phrase.bars, false, &mut dice),
+                Some(earlier) => refit(&out[earlier[k % earlier.len()]], phrase, style, &mut dice),
+                None => new_figure(&phrase.bars, false, style, &mut dice),
             };
         }
     }
@@ -306,20 +432,38 @@ fn figures(layout: &Layout, seed: u64) -> Vec<Figure> {
 }
 
 /// An earlier phrase's figure for `phrase`: all of it when the lengths agree; else as much of it
-/// as fits, and new cells for the beats left.
-fn refit(earlier: &Figure, phrase: &PhraseSlot, dice: &mut Noise) -> Figure {
-    let beats = phrase.beats();
+/// as fits, and new pieces for what is left (Celtic cells by beats, grooves by bars, each
+/// groove as long as the bars it now covers).
+fn refit(earlier: &Figure, phrase: &PhraseSlot, style: Style, dice: &mut Noise) -> Figure {
     let mut figure: Figure = Vec::new();
-    for &cell in earlier {
-        if figure_beats(&figure) + cell.beats > beats {
-            break;
+    match style {
+        Style::Celtic => {
+            let beats = phrase.beats();
+            for &piece in earlier {
+                if figure_beats(&figure) + piece.beats() > beats {
+                    break;
+                }
+                figure.push(piece);
+            }
+            let left = beats - figure_beats(&figure);
+            if left > 0 {
+                let energy = phrase.bars.last().map_or(0.5, |b| b.energy);
+                fill_bar(&mut figure, left, energy, dice);
+            }
         }
-        figure.push(cell);
-    }
-    let left = beats - figure_beats(&figure);
-    if left > 0 {
-        let energy = phrase.bars.last().map_or(0.5, |b| b.energy);
-        fill_bar(&mut figure, left, energy, dice);
+        Style::HipHop => {
+            let mut bar = 0;
+            for piece in earlier {
+                let Piece::Groove { groove, bars, .. } = *piece else { continue };
+                let taken = &phrase.bars[bar..(bar + bars as usize).min(phrase.bars.len())];
+                if taken.is_empty() {
+                    break;
+                }
+                figure.push(groove_piece(groove, taken));
+                bar += taken.len();
+            }
+            fill_grooves(&mut figure, &phrase.bars[bar..], false, dice);
+        }
     }
     figure
 }
@@ -337,22 +481,28 @@ fn tier_for(energy: f32) -> Tier {
 
 /// The tier most of a figure's beats are in.
 fn tier_of(figure: &Figure) -> Tier {
-    let beats = |t: Tier| figure.iter().filter(|c| c.tier() == t).map(|c| c.beats).sum::<u32>();
+    let beats = |t: Tier| figure.iter().filter(|c| c.tier() == t).map(Piece::beats).sum::<u32>();
     [Tier::Soft, Tier::Steady, Tier::Loud].into_iter().max_by_key(|&t| (beats(t), t)).unwrap_or(Tier::Steady)
 }
 
 fn figure_beats(figure: &Figure) -> u32 {
-    figure.iter().map(|c| c.beats).sum()
+    figure.iter().map(Piece::beats).sum()
 }
 
-/// Fills a phrase bar by bar with cells of the tier each bar's energy calls for (`calm`: soft
-/// cells throughout) — a cell of a neighbouring tier now and then, and any tier where the bar's
-/// own has no cell short enough — never a cell twice in a row.
-fn new_figure(bars: &[BarSlot], calm: bool, dice: &mut Noise) -> Figure {
+/// Fills a phrase with pieces of the tier each bar's energy calls for (`calm`: soft pieces
+/// throughout) — a piece of a neighbouring tier now and then, and any tier where the bar's own
+/// has no piece that fits — never a piece twice in a row: Celtic cells bar by bar, a hip-hop
+/// groove every [`GROOVE_BARS`] bars.
+fn new_figure(bars: &[BarSlot], calm: bool, style: Style, dice: &mut Noise) -> Figure {
     let mut figure: Figure = Vec::new();
-    for bar in bars {
-        let energy = if calm { 0.0 } else { bar.energy };
-        fill_bar(&mut figure, bar.beats, energy, dice);
+    match style {
+        Style::Celtic => {
+            for bar in bars {
+                let energy = if calm { 0.0 } else { bar.energy };
+                fill_bar(&mut figure, bar.beats, energy, dice);
+            }
+        }
+        Style::HipHop => fill_grooves(&mut figure, bars, calm, dice),
     }
     figure
 }
@@ -363,37 +513,65 @@ fn fill_bar(figure: &mut Figure, beats: u32, energy: f32, dice: &mut Noise) {
     let mut left = beats;
     while left > 0 {
         let previous = figure.last().copied();
-        let fits = |c: &&Cell| c.beats <= left && Some(*c) != previous;
+        let fits = |c: &&Cell| c.beats <= left && previous.is_none_or(|p| p.text() != c.text);
         let wanted = if unit(dice) < NEIGHBOUR_TIER { neighbour(tier, dice) } else { tier };
-        let mut choices: Vec<&'static Cell> = CELTIC.iter().filter(|c| c.tier() == wanted).filter(fits).collect();
+        let mut choices: Vec<Piece> =
+            CELTIC.iter().filter(|c| c.tier() == wanted).filter(fits).map(Piece::Cell).collect();
         if choices.is_empty() {
-            choices = CELTIC.iter().filter(fits).collect();
+            choices = CELTIC.iter().filter(fits).map(Piece::Cell).collect();
         }
-        let cell = weighted_pick(&choices, target_speed(energy), dice);
+        let cell = weighted_pick(&choices, target_speed(Style::Celtic, energy), false, dice);
         figure.push(cell);
-        left -= cell.beats;
+        left -= cell.beats();
     }
 }
 
-/// The joint speed (m/s) a bar of `energy` calls for: from the calmest cells' to the liveliest
-/// ones', on a log scale.
-fn target_speed(energy: f32) -> f32 {
-    (SPEED_RANGE.0.ln() + energy.clamp(0.0, 1.0) * (SPEED_RANGE.1.ln() - SPEED_RANGE.0.ln())).exp()
+/// Appends a groove for every [`GROOVE_BARS`] of `bars` to `figure`, each for the mean energy
+/// of its bars (`calm`: the least), judged by how its accents fall in those bars' metre.
+fn fill_grooves(figure: &mut Figure, bars: &[BarSlot], calm: bool, dice: &mut Noise) {
+    for chunk in bars.chunks(GROOVE_BARS) {
+        let energy = if calm { 0.0 } else { chunk.iter().map(|b| b.energy).sum::<f32>() / chunk.len() as f32 };
+        let tier = tier_for(energy);
+        let previous = figure.last().copied();
+        // Where weak beats follow each other, two moves take turns on them, so no move runs on.
+        let triple = chunk.iter().any(|b| b.weak_in_a_row);
+        let fits = |g: &&Groove| previous.is_none_or(|p| p.text() != g.text) && (!triple || g.weak_moves() > 1);
+        let wanted = if unit(dice) < NEIGHBOUR_TIER { neighbour(tier, dice) } else { tier };
+        let piece = |g: &'static Groove| groove_piece(g, chunk);
+        let mut choices: Vec<Piece> = HIPHOP.iter().filter(|g| g.tier() == wanted).filter(fits).map(piece).collect();
+        if choices.is_empty() {
+            choices = HIPHOP.iter().filter(fits).map(piece).collect();
+        }
+        figure.push(weighted_pick(&choices, target_speed(Style::HipHop, energy), triple, dice));
+    }
+}
+
+/// `groove` danced over `bars`.
+fn groove_piece(groove: &'static Groove, bars: &[BarSlot]) -> Piece {
+    Piece::Groove { groove, bars: bars.len() as u32, beats: bars.iter().map(|b| b.beats).sum() }
+}
+
+/// The joint speed (m/s) a bar of `energy` calls for: from the calmest pieces' to the liveliest
+/// ones' of the style, on a log scale.
+fn target_speed(style: Style, energy: f32) -> f32 {
+    let (low, high) = style.speed_range();
+    (low.ln() + energy.clamp(0.0, 1.0) * (high.ln() - low.ln())).exp()
 }
 
 /// One of `choices`: the more likely the closer its speed is to `speed` and the better its
-/// accents fall on the beats ([`Cell::beat_align`]; every cell keeps a chance, for variety).
-fn weighted_pick(choices: &[&'static Cell], speed: f32, dice: &mut Noise) -> &'static Cell {
-    let weight = |c: &Cell| {
-        let off = (c.speed.ln() - speed.ln()) / SPEED_TOLERANCE;
-        (c.beat_align + BASE_WEIGHT) * (-off * off).exp()
+/// accents fall on the beats (its Beat Align Score, in a metre whose weak beats follow each
+/// other where `triple`; every piece keeps a chance, for variety).
+fn weighted_pick(choices: &[Piece], speed: f32, triple: bool, dice: &mut Noise) -> Piece {
+    let weight = |c: &Piece| {
+        let off = (c.speed().ln() - speed.ln()) / SPEED_TOLERANCE;
+        (c.beat_align(triple) + BASE_WEIGHT) * (-off * off).exp()
     };
-    let total: f32 = choices.iter().map(|c| weight(c)).sum();
+    let total: f32 = choices.iter().map(weight).sum();
     let mut at = unit(dice) * total;
-    for &c in choices {
+    for c in choices {
         at -= weight(c);
         if at <= 0.0 {
-            return c;
+            return *c;
         }
     }
     choices[choices.len() - 1]
@@ -417,9 +595,9 @@ fn unit(dice: &mut Noise) -> f32 {
 /// The lead's and the group's dances for call and response: the lead dances phrase `k`'s figure
 /// in phrase `k`; the group dances it in phrase `k + 1`; each marks time (soft cells) while the
 /// other dances, and both dance together in the last phrase of each section.
-fn call_and_response(lead: &[Figure], layout: &Layout) -> (Vec<Figure>, Vec<Figure>) {
+fn call_and_response(lead: &[Figure], layout: &Layout, style: Style) -> (Vec<Figure>, Vec<Figure>) {
     let mut dice = Noise::new(0xCA11);
-    let marking = |phrase: &PhraseSlot, dice: &mut Noise| new_figure(&phrase.bars, true, dice);
+    let marking = |phrase: &PhraseSlot, dice: &mut Noise| new_figure(&phrase.bars, true, style, dice);
     let mut call = lead.to_vec();
     let mut response = lead.to_vec();
     for section in &layout.sections {
@@ -437,8 +615,9 @@ fn call_and_response(lead: &[Figure], layout: &Layout) -> (Vec<Figure>, Vec<Figu
     (call, response)
 }
 
-/// A `.dance` file: one `START BAR` line and figure per phrase, sections marked by comments.
-fn dance_text(layout: &Layout, figures: &[Figure], map: &BeatMap) -> String {
+/// A script: per phrase, a `.dance` file's `START BAR` line and figure, or a `.groove` file's
+/// `START BAR` interval per groove; sections marked by comments.
+fn script_text(layout: &Layout, figures: &[Figure], map: &BeatMap, style: Style) -> String {
     let mut text = String::from("# Generated by bevy_music_dance (choreo::generate): edit it like any other script.\n");
     for section in &layout.sections {
         let start = map.seconds_at(map.bar_start(section.section.first_bar));
@@ -450,22 +629,34 @@ fn dance_text(layout: &Layout, figures: &[Figure], map: &BeatMap) -> String {
         );
         for &p in &section.phrases {
             let phrase = &layout.phrases[p];
-            let _ = writeln!(text, "START BAR {}\n{}", phrase.first_bar + 1, figure_text(&figures[p]));
+            match style {
+                Style::Celtic => {
+                    let cells: Vec<&str> = figures[p].iter().map(Piece::text).collect();
+                    let _ = writeln!(text, "START BAR {}\n{}", phrase.first_bar + 1, cells.join(" "));
+                }
+                Style::HipHop => {
+                    let mut bar = phrase.first_bar + 1;
+                    for piece in &figures[p] {
+                        let _ = writeln!(text, "START BAR {bar} {}", piece.text());
+                        bar += match piece {
+                            Piece::Groove { bars, .. } => *bars,
+                            Piece::Cell(_) => 0,
+                        };
+                    }
+                }
+            }
         }
     }
     text
 }
 
-/// A figure in the `.dance` notation, its cells one after another.
-fn figure_text(figure: &Figure) -> String {
-    figure.iter().map(|c| c.text).collect::<Vec<_>>().join(" ")
-}
-
-/// The `.troupe` master script: a character per dancer with the thesis rig's controls, each
-/// mapped to its dance file (beside the troupe), with its canon offset.
+/// The `.troupe` master script: a character per dancer (the Celtic ones with the thesis rig's
+/// controls; a hip-hop mapping names its own), each mapped to its script (beside the troupe),
+/// with its canon offset and mirror.
 fn troupe_text(
     title: &str,
     dancers: u32,
+    style: Style,
     file_of: impl Fn(u32) -> String,
     offset: impl Fn(u32) -> u32,
     mirrored: impl Fn(u32) -> bool,
@@ -477,11 +668,13 @@ fn troupe_text(
             beats => format!(", OFFSET: {beats}"),
         };
         let mirror = if mirrored(d) { ", MIRROR: on" } else { "" };
-        let _ = writeln!(
-            text,
-            "CHARACTER {d} LEFTLEG: LeftLegCtrl, RIGHTLEG: RightLegCtrl, UPPERBODY: upperBodyGroup,\n            \
-             LOCATOR: Locator, DYNAMICS: on{offset}{mirror};"
-        );
+        let controls = match style {
+            Style::Celtic => {
+                "LEFTLEG: LeftLegCtrl, RIGHTLEG: RightLegCtrl, UPPERBODY: upperBodyGroup,\n            LOCATOR: Locator,"
+            }
+            Style::HipHop => "STYLE: hiphop,",
+        };
+        let _ = writeln!(text, "CHARACTER {d} {controls} DYNAMICS: on{offset}{mirror};");
     }
     let mapping: Vec<String> = (1..=dancers).map(|d| format!("CHARACTER {d}: {}", file_of(d))).collect();
     let _ = writeln!(text, "MAPPING {};", mapping.join(",\n        "));

@@ -1,5 +1,5 @@
 use super::*;
-use crate::choreo::{PrimitiveRegistry, compile_troupe};
+use crate::choreo::{Compilers, compile_troupe, idle_warnings};
 
 /// A minute at 120 BPM in 4/4 with no structure: phrases of four bars, one section.
 fn song() -> BeatMap {
@@ -15,8 +15,8 @@ fn the_same_seed_writes_the_same_bytes_and_another_seed_another_dance() {
     let map = song();
     let write = |seed| generate(&map, "song", &options(Relation::Variation, 3, seed));
     let (a, b, c) = (write(7), write(7), write(8));
-    assert_eq!((&a.troupe, &a.dances), (&b.troupe, &b.dances));
-    assert_ne!(a.dances, c.dances);
+    assert_eq!((&a.troupe, &a.scripts), (&b.troupe, &b.scripts));
+    assert_ne!(a.scripts, c.scripts);
 }
 
 #[test]
@@ -29,7 +29,7 @@ fn the_mirrored_half_of_the_troupe_dances_the_mirror_image() {
     assert_eq!(mirrored, [false, false, false, true, true]);
     let resolved = generated.resolve(&StyleRegistry::builtin());
     assert!(resolved.diagnostics.is_empty(), "{:?}", resolved.diagnostics);
-    let characters = compile_troupe(&resolved.value, &map, &PrimitiveRegistry::celtic(), &Default::default());
+    let characters = compile_troupe(&resolved.value, &map, &Compilers::builtin(), &Default::default(), 1);
     assert!(characters.iter().all(|c| c.warnings.is_empty()));
     let (written, mirror) = (&characters[0].timeline, &characters[4].timeline);
     let mut asymmetric = 0;
@@ -44,4 +44,35 @@ fn the_mirrored_half_of_the_troupe_dances_the_mirror_image() {
     }
     // One foot in front, steps to a side: most of the time a pose is not its own mirror image.
     assert!(asymmetric > 120, "{asymmetric} of 240 poses differ from their mirror image");
+}
+
+#[test]
+fn a_hiphop_troupe_maps_groove_scripts_that_dance_every_beat_in_any_metre() {
+    for per_bar in [4, 3] {
+        let map = BeatMap::constant_tempo(120.0, 60.0, 0.5, per_bar);
+        for relation in [Relation::Unison, Relation::Canon { beats: 1 }, Relation::CallAndResponse, Relation::Mirror] {
+            let options = GenerateOptions { style: Style::HipHop, ..options(relation, 4, 5) };
+            let generated = generate(&map, "song", &options);
+            assert!(generated.scripts.iter().all(|(file, _)| file.ends_with(".groove")));
+            // Every interval starts on a bar.
+            for (_, text) in &generated.scripts {
+                assert!(text.lines().filter(|l| l.starts_with("START")).all(|l| l.starts_with("START BAR ")), "{text}");
+            }
+            let resolved = generated.resolve(&StyleRegistry::builtin());
+            assert!(resolved.diagnostics.is_empty(), "{}", resolved.render_diagnostics());
+            assert!(resolved.value.characters.iter().all(|c| c.groove.is_some()));
+            for c in compile_troupe(&resolved.value, &map, &Compilers::builtin(), &Default::default(), 1) {
+                assert!(c.warnings.is_empty(), "{per_bar}/4, {relation:?}: {:?}", c.warnings);
+                let timeline = &c.timeline;
+                assert!(idle_warnings(timeline, &map).is_empty(), "{per_bar}/4, {relation:?}: idle");
+                // Every move starts on a beat, the first on the song's first beat (a canon voice later).
+                let offset = map.beat_at(timeline.moves[0].start);
+                assert!(offset < 4.0 && (offset - offset.round()).abs() < 1e-9);
+                assert!(timeline.moves.iter().all(|m| {
+                    let beat = map.beat_at(m.start);
+                    (2.0 * beat - (2.0 * beat).round()).abs() < 1e-9
+                }));
+            }
+        }
+    }
 }

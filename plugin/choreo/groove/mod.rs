@@ -124,8 +124,8 @@ pub fn compile_groove(
         left: Vec3::new(facing.cos(), 0.0, -facing.sin()),
         scene_objects,
         scene,
-        // A groove has no master script to mirror it; its props follow the hands as written.
-        timeline: Timeline { moves: Vec::new(), initial: state, dims, tracks, mirrored: false },
+        // Mirrored when sampled, like a Celtic dance; the props follow the hands as sampled.
+        timeline: Timeline { moves: Vec::new(), initial: state, dims, tracks, mirrored: cs.mirror },
         busy: HashMap::new(),
         sway_side: HashMap::new(),
         object_busy: HashMap::new(),
@@ -208,6 +208,12 @@ struct Compiler<'a> {
 }
 
 impl<'a> Compiler<'a> {
+    /// `t` seconds moved `OFFSET` beats later (a canon voice), on the song's beat grid.
+    fn offset(&self, t: f64) -> f64 {
+        let beats = self.settings.compile.offset_beats;
+        if beats.is_finite() && beats != 0.0 { self.beats.seconds_at(self.beats.beat_at(t) + beats) } else { t }
+    }
+
     /// Each interval's start and end in song seconds: its START placed on the beat map (a
     /// frame off the grid warned about and snapped as for Celtic dances), to the next START
     /// or the song's end.
@@ -242,13 +248,28 @@ impl<'a> Compiler<'a> {
     /// Every move of every interval at the moments its attribute occurs.
     fn schedule(&self, plan: &'a GroovePlan, bounds: &[(f64, f64)], random: &mut Vec<RandomPick>) -> Vec<Pending<'a>> {
         let mut out = Vec::new();
-        for (i, (interval, &(from, to))) in plan.intervals.iter().zip(bounds).enumerate() {
+        for (i, (interval, &(written_from, written_to))) in plan.intervals.iter().zip(bounds).enumerate() {
+            let (from, to) = (self.offset(written_from), self.offset(written_to));
             for (j, mapping) in interval.mappings.iter().enumerate() {
-                let occ = occurrences(mapping.attribute, self.beats, from, to);
+                // Where the music has the attribute, `OFFSET` beats later for a canon voice.
+                let occ: Vec<Occurrence> = occurrences(mapping.attribute, self.beats, written_from, written_to)
+                    .into_iter()
+                    .map(|o| Occurrence {
+                        start: self.offset(o.start),
+                        next: self.offset(o.next),
+                        mid: self.offset(o.mid),
+                        after: self.offset(o.after),
+                    })
+                    .collect();
                 let mut push = |o: &Occurrence, m: usize, inverted: bool| {
                     let mv = &mapping.moves[m];
                     let two = self.registry.get(&mv.name).is_some_and(|p| p.two_beats());
-                    let (mid, end) = if two { (o.next, o.after) } else { (o.next, o.next) };
+                    let (mid, end) = match two {
+                        true if o.after <= to + 1e-6 => (o.mid, o.after),
+                        // The interval ends a beat on: the two-beat move is danced within that beat.
+                        true => ((o.start + o.next) / 2.0, o.next),
+                        false => (o.next, o.next),
+                    };
                     // A move is placed only where it ends inside its interval.
                     if end <= to + 1e-6 {
                         let (start, attribute, order) = (o.start, mapping.attribute, (i, j, m));

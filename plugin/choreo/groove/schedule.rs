@@ -9,24 +9,33 @@ use crate::script::MusicAttribute;
 use crate::synth::Noise;
 
 /// One moment an attribute occurs. A move starting there takes one beat interval
-/// (`start..next`) or, for a two-beat move, two (`start..next..after`).
+/// (`start..next`) or, for a two-beat move, two (`start..mid..after`); where the attribute
+/// occurs again within those two beats (the weak beats of a 3/4 bar), a two-beat move is
+/// danced within the one beat instead, so the next occurrence finds its part free.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Occurrence {
     /// When the attribute occurs, song seconds.
     pub start: f64,
     /// One beat later, song seconds: the end of a one-beat move.
     pub next: f64,
-    /// Two beats later, song seconds: the end of a two-beat move.
+    /// Where a two-beat move turns: one beat later (half a beat when it is danced within one).
+    pub mid: f64,
+    /// Where a two-beat move ends: two beats later (one when it is danced within one).
     pub after: f64,
+}
+
+impl Occurrence {
+    fn at(start: f64, next: f64, after: f64) -> Self {
+        Self { start, next, mid: next, after }
+    }
 }
 
 /// The moments `attribute` occurs in `from..to` seconds: strong or weak beats by their
 /// labels, or the loudest / softest positions of the dynamics analysis.
 pub fn occurrences(attribute: MusicAttribute, beats: &BeatMap, from: f64, to: f64) -> Vec<Occurrence> {
     let inside = |t: f64| t >= from - 1e-9 && t < to - 1e-9;
-    let at_beat =
-        |b: f64, start: f64| Occurrence { start, next: beats.seconds_at(b + 1.0), after: beats.seconds_at(b + 2.0) };
-    match attribute {
+    let at_beat = |b: f64, start: f64| Occurrence::at(start, beats.seconds_at(b + 1.0), beats.seconds_at(b + 2.0));
+    let mut found: Vec<Occurrence> = match attribute {
         MusicAttribute::StrongBeat | MusicAttribute::WeakBeat => {
             let strong = attribute == MusicAttribute::StrongBeat;
             beats
@@ -47,7 +56,16 @@ pub fn occurrences(attribute: MusicAttribute, beats: &BeatMap, from: f64, to: f6
             times.sort_by(f64::total_cmp);
             times.into_iter().map(|t| at_beat(beats.beat_at(t), t)).collect()
         }
+    };
+    for k in 1..found.len() {
+        let again = found[k].start;
+        let o = &mut found[k - 1];
+        if again < o.after - 1e-9 {
+            o.after = o.next.min(again);
+            o.mid = (o.start + o.after) / 2.0;
+        }
     }
+    found
 }
 
 /// A uniform draw in `0..1` from the project's seeded noise.
@@ -118,6 +136,20 @@ mod tests {
         assert_eq!(loud.iter().map(|o| o.start).collect::<Vec<_>>(), [1.1, 4.2]);
         assert!((loud[0].next - 1.6).abs() < 1e-9 && (loud[0].after - 2.1).abs() < 1e-9);
         assert!(occurrences(MusicAttribute::SoftDynamics, &beats, 0.0, 10.0).is_empty());
+    }
+
+    #[test]
+    fn a_two_beat_move_on_weak_beats_that_follow_each_other_is_danced_within_its_beat() {
+        // 3/4 at 120 BPM: bar 1 is 0.0 (strong), 0.5 and 1.0 (weak); bar 2 starts at 1.5.
+        let waltz = BeatMap::constant_tempo(120.0, 10.0, 0.0, 3);
+        let weak = occurrences(MusicAttribute::WeakBeat, &waltz, 0.0, 3.0);
+        assert_eq!(weak.iter().map(|o| o.start).collect::<Vec<_>>(), [0.5, 1.0, 2.0, 2.5]);
+        // Beat 2 is followed by beat 3: down and back up within the beat.
+        assert_eq!((weak[0].mid, weak[0].after, weak[0].next), (0.75, 1.0, 1.0));
+        // Beat 3 has two beats before the next weak beat: the usual two-beat span.
+        assert_eq!((weak[1].mid, weak[1].after), (1.5, 2.0));
+        let strong = occurrences(MusicAttribute::StrongBeat, &waltz, 0.0, 3.0);
+        assert_eq!((strong[0].mid, strong[0].after), (0.5, 1.0));
     }
 
     #[test]

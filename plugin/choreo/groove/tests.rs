@@ -104,6 +104,9 @@ fn check_figure(name: &str) {
     let timeline = &groove.timeline;
     let majors: Vec<&TimedMove> = performed_majors(timeline).map(|(_, m)| m).collect();
     assert!(majors.len() > 40, "{name}: {} moves", majors.len());
+    let grid = settings.compile.start_grid(&beats);
+    let interval_ends: Vec<f64> =
+        plan.intervals.iter().filter_map(|i| i.end).map(|e| beats.seconds_at(grid.place(e, None).0)).collect();
     for m in &majors {
         let part = match &m.part {
             Some(PartRef::Control(p)) => p.as_str(),
@@ -129,10 +132,12 @@ fn check_figure(name: &str) {
             MusicAttribute::LoudDynamics => assert!(beats.dynamics.loudest.iter().any(|&p| (p - m.start).abs() < 1e-3)),
             MusicAttribute::SoftDynamics => assert!(beats.dynamics.softest.iter().any(|&p| (p - m.start).abs() < 1e-3)),
         }
-        // One beat interval, or two for the two-beat moves.
+        // One beat interval, or two for the two-beat moves (one where its interval ends a beat on).
         let beats_long = m.end_beat - m.start_beat;
         let two = matches!(m.name.as_str(), "BEND" | "DRUM" | "HEADBOB" | "TAP" | "UPDOWN");
-        assert!((beats_long - if two { 2.0 } else { 1.0 }).abs() < 1e-6, "{} {beats_long}", m.name);
+        let at_interval_end = interval_ends.iter().any(|&e| (e - m.end).abs() < 1e-6);
+        let long = if two && !(at_interval_end && beats_long < 1.5) { 2.0 } else { 1.0 };
+        assert!((beats_long - long).abs() < 1e-6, "{} {beats_long}", m.name);
         // Its part's layer starts moving on the beat.
         let layer = timeline.tracks.offsets.layers.iter().find(|l| l.name == part).unwrap();
         assert!(layer.track.motions.iter().any(|s| (s.start - m.start).abs() < 1e-9));

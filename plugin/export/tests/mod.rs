@@ -12,7 +12,7 @@ use std::sync::OnceLock;
 use super::bake::{BakedClip, bake};
 use crate::analysis::{BeatMap, parse_beat_list};
 use crate::choreo::style::StyleRegistry;
-use crate::choreo::{CompileSettings, PrimitiveRegistry, Timeline, compile_troupe};
+use crate::choreo::{CompileSettings, Compilers, Timeline, compile_troupe};
 use crate::script::{FsSource, ResolveOptions, resolve_troupe};
 
 /// One dancer of the show: its compiled dance and the baked clip.
@@ -50,7 +50,7 @@ pub fn reel() -> &'static Show {
         let plan = resolve_troupe(&path, &text, &FsSource, &StyleRegistry::builtin(), ResolveOptions::default());
         assert!(!plan.has_errors(), "{}", plan.render_diagnostics());
         let fps = 30.0;
-        let characters = compile_troupe(&plan.value, &beats, &PrimitiveRegistry::celtic(), &CompileSettings::default());
+        let characters = compile_troupe(&plan.value, &beats, &Compilers::builtin(), &CompileSettings::default(), 1);
         let dancers = characters
             .into_iter()
             .map(|c| {

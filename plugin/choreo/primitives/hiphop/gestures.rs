@@ -75,16 +75,10 @@ pub fn bow(kind: PartKind, s: f32, big: bool) -> PoseOffset {
 
 /// TapUp: rotated up about x. A foot rocks back onto its heel, toes in the air (the heel
 /// stays where it is); other parts tip up or back.
-pub fn tap(kind: PartKind, s: f32, dims: &BodyDims) -> PoseOffset {
+pub fn tap(kind: PartKind, s: f32) -> PoseOffset {
     match kind {
-        PartKind::Foot(_) => {
-            let a = (0.4 * s).min(0.9);
-            let heel_to_ball = dims.heel_back + dims.ball_forward;
-            PoseOffset {
-                translation: Vec3::new(0.0, heel_to_ball * a.sin(), -heel_to_ball * (1.0 - a.cos())),
-                ..pitch(-a)
-            }
-        }
+        // Applied, a foot tipped toes up turns about its heel (`offset::onto_heel`).
+        PartKind::Foot(_) => pitch(-(0.4 * s).min(0.9)),
         PartKind::Body => pitch(-0.15 * s),
         PartKind::Arm(_) => pitch(0.5 * s),
         PartKind::Head => pitch(-0.3 * s),
@@ -186,12 +180,8 @@ mod tests {
         assert!(bow(PartKind::Body, 1.0, true).pitch > 2.0 * bow(PartKind::Body, 1.0, false).pitch);
         assert!((twist(PartKind::Head, 1.0).yaw - PI / 6.0).abs() < 1e-6);
         assert_eq!(twist(PartKind::Foot(Side::Right), 1.0).yaw, -twist(PartKind::Foot(Side::Left), 1.0).yaw);
-        // The heel (behind the ball by heel_back + ball_forward) stays on the floor.
-        let t = tap(PartKind::Foot(Side::Left), 1.0, &dims);
-        let a = -t.pitch;
-        let l = dims.heel_back + dims.ball_forward;
-        let heel = Vec3::new(0.0, t.translation.y - l * a.sin(), t.translation.z - l * a.cos());
-        assert!((heel - Vec3::new(0.0, 0.0, -l)).length() < 1e-6);
+        let t = tap(PartKind::Foot(Side::Left), 1.0);
+        assert!(t.pitch < 0.0 && t.translation == Vec3::ZERO, "toes up; the heel stays down as it is applied");
         let (low, high) = updown(PartKind::Foot(Side::Left), 1.0, &dims);
         assert!(low == PoseOffset::ZERO && high.translation.y > 0.0);
     }

@@ -92,8 +92,8 @@ impl Minor {
             }
             Minor::DownHead => ease(PoseOffset::ZERO, gestures::bow(kind, s, false)),
             Minor::UpHead => ease(gestures::bow(kind, s, false), PoseOffset::ZERO),
-            Minor::TapUp => ease(PoseOffset::ZERO, gestures::tap(kind, s, dims)),
-            Minor::TapDown => ease(gestures::tap(kind, s, dims), PoseOffset::ZERO),
+            Minor::TapUp => ease(PoseOffset::ZERO, gestures::tap(kind, s)),
+            Minor::TapDown => ease(gestures::tap(kind, s), PoseOffset::ZERO),
             Minor::LimbUp | Minor::LimbDown | Minor::ThrowFlight => {
                 arm_only()?;
                 let (release, dip) = gestures::throw_release(dims);
