@@ -1,6 +1,6 @@
 //! The generator's vocabulary for the hip-hop style: "grooves", each the mappings of one
 //! `.groove` interval (which moves the strong beats and the weak beats start, on which body
-//! parts), danced for a few bars at a time. The music decides when each move happens; a groove
+//! parts), danced for a bar at a time. The music decides when each move happens; a groove
 //! decides what. No part is used under both attributes, so no move waits for a busy part, in
 //! any metre (a two-beat move on weak beats that follow each other is danced within its beat).
 
