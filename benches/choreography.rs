@@ -2,12 +2,13 @@
 //! its dance repeated to fill a 10-minute song whose tempo changes, compiled into one
 //! dancer's timeline. And the generator's cost (goal: a 4-minute song's dance for 16 dancers in
 //! at most 50 ms on one core, analysis excluded): writing the scripts, and writing, resolving
-//! and compiling them, for 16 dancers in unison and 16 with their own figures.
+//! and compiling them, for 16 dancers in unison and 16 with their own figures, in the Celtic
+//! and the hip-hop style.
 
 use std::hint::black_box;
 
 use bevy_music_dance::analysis::{AnalysisSettings, BeatMap, ListedBeat, analyze};
-use bevy_music_dance::choreo::generate::{GenerateOptions, Relation, generate};
+use bevy_music_dance::choreo::generate::{GenerateOptions, Relation, Style, generate};
 use bevy_music_dance::choreo::style::StyleRegistry;
 use bevy_music_dance::choreo::{CompileSettings, PrimitiveRegistry, compile};
 use bevy_music_dance::choreo::{Compilers, compile_troupe};
@@ -62,8 +63,13 @@ fn bench_generate(c: &mut Criterion) {
     let styles = StyleRegistry::builtin();
     let settings = CompileSettings::default();
     eprintln!("medley: {:.1} s, {} bars, {} sections", map.duration, map.bar_count(), map.structure.sections.len());
-    for (name, relation) in [("unison", Relation::Unison), ("variation", Relation::Variation)] {
-        let options = GenerateOptions { dancers: 16, relation, ..GenerateOptions::default() };
+    for (name, relation, style) in [
+        ("unison", Relation::Unison, Style::Celtic),
+        ("variation", Relation::Variation, Style::Celtic),
+        ("hip-hop unison", Relation::Unison, Style::HipHop),
+        ("hip-hop variation", Relation::Variation, Style::HipHop),
+    ] {
+        let options = GenerateOptions { dancers: 16, relation, style, ..GenerateOptions::default() };
         c.bench_function(&format!("generate 4 min, 16 dancers, {name}"), |b| {
             b.iter(|| generate(black_box(&map), "medley", &options))
         });

@@ -6,6 +6,9 @@
 //! cargo run --release --example troupe                      # a window where there is a display
 //! cargo run --release --example troupe -- --frames out/troupe --from 10 --to 14 --fps 24
 //! cargo run --release --example troupe -- --seconds 20
+//! # a troupe the generator wrote into the assets folder, on its song:
+//! cargo run --release --example choreograph -- assets/music/medley.wav --style hiphop --out assets/generated
+//! cargo run --release --example troupe -- --troupe generated/medley.troupe --song music/medley.wav
 //! ```
 //! Without a display it renders windowless and writes PNG frames (default
 //! `out/troupe/`, song seconds 10 to 14). With no GPU driver it says how to get
@@ -29,15 +32,16 @@ fn main() -> AppExit {
     })
 }
 
-/// The troupe: which character of `troupes/reel.troupe` each group dances, and its colour.
+/// The troupe: which character of the master script (`troupes/reel.troupe`) each group
+/// dances, and its colour.
 const GROUPS: [(u32, [f32; 3]); 4] =
     [(1, [0.75, 0.2, 0.2]), (2, [0.2, 0.45, 0.8]), (3, [0.25, 0.65, 0.3]), (4, [0.85, 0.65, 0.15])];
 
-fn setup(mut commands: Commands, assets: Res<AssetServer>) {
-    // Beats come from music/reel.beats.ron beside the song when there is one, else the
-    // plugin analyses the song in the background.
-    commands.spawn(SongPlayer::new(assets.load("music/reel.wav")));
-    let troupe: Handle<Troupe> = assets.load("troupes/reel.troupe");
+fn setup(mut commands: Commands, assets: Res<AssetServer>, options: Res<support::Options>) {
+    // Beats come from music/reel.beats.ron (or reel.beats) beside the song when there is one,
+    // else the plugin analyses the song in the background.
+    commands.spawn(SongPlayer::new(assets.load(options.song.clone().unwrap_or_else(|| "music/reel.wav".into()))));
+    let troupe: Handle<Troupe> = assets.load(options.troupe.clone().unwrap_or_else(|| "troupes/reel.troupe".into()));
     // Four rows of four, one group per row, facing the camera (+Z).
     for (row, (character, rgb)) in GROUPS.into_iter().enumerate() {
         for column in 0..4 {

@@ -6,7 +6,7 @@ use bevy::prelude::*;
 
 use super::Example;
 
-/// `--frames DIR --from S --to S --fps N --seconds N --song PATH`.
+/// `--frames DIR --from S --to S --fps N --seconds N --song PATH --troupe PATH`.
 #[derive(Resource, Clone, Debug)]
 pub struct Options {
     /// Write PNG frames here (windowless).
@@ -19,14 +19,24 @@ pub struct Options {
     pub seconds: Option<f64>,
     /// The song to play instead of the example's own, an asset path (`music/medley.wav`).
     pub song: Option<String>,
+    /// The master script to dance instead of the example's own, an asset path
+    /// (`generated/medley.troupe`).
+    pub troupe: Option<String>,
 }
 
 impl Options {
     /// Reads the process's arguments, with the example's default span.
     pub fn parse(example: &Example) -> Result<Self, String> {
         let mut args = std::env::args().skip(1);
-        let mut options =
-            Self { frames: None, from: example.from, to: example.to, fps: 24.0, seconds: None, song: None };
+        let mut options = Self {
+            frames: None,
+            from: example.from,
+            to: example.to,
+            fps: 24.0,
+            seconds: None,
+            song: None,
+            troupe: None,
+        };
         while let Some(flag) = args.next() {
             let mut value = || args.next().ok_or_else(|| format!("{flag} needs a value"));
             let number = |v: String| {
@@ -39,6 +49,7 @@ impl Options {
                 "--fps" => options.fps = number(value()?)?.max(1.0),
                 "--seconds" => options.seconds = Some(number(value()?)?),
                 "--song" => options.song = Some(value()?),
+                "--troupe" => options.troupe = Some(value()?),
                 other => return Err(format!("unknown option '{other}'")),
             }
         }
@@ -50,6 +61,9 @@ impl Options {
 
     /// The one-line usage message.
     pub fn usage(example: &Example) -> String {
-        format!("usage: {} [--frames DIR] [--from S] [--to S] [--fps N] [--seconds N] [--song PATH]", example.name)
+        format!(
+            "usage: {} [--frames DIR] [--from S] [--to S] [--fps N] [--seconds N] [--song PATH] [--troupe PATH]",
+            example.name
+        )
     }
 }
