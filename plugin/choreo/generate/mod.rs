@@ -33,8 +33,6 @@ use crate::synth::Noise;
 
 /// Every piece's share of the choice on top of its Beat Align Score.
 const BASE_WEIGHT: f32 = 0.05;
-/// How far (in natural log units) a piece's speed may be from the bar's before it is rarely chosen.
-const SPEED_TOLERANCE: f32 = 0.5;
 /// How often a bar takes a piece of a neighbouring tier, for variety.
 const NEIGHBOUR_TIER: f32 = 0.1;
 /// How many bars a hip-hop groove is danced for before the next one (one: the grooves follow
@@ -70,6 +68,17 @@ impl Style {
         match self {
             Style::Celtic => (0.15, 1.5),
             Style::HipHop => (0.013, 0.35),
+        }
+    }
+
+    /// How far (in natural log units) a piece's speed may be from the bar's before it is rarely
+    /// chosen. Tighter for hip-hop, whose grooves follow the energy at little cost to their
+    /// beat alignment (over 90 songs, 0.3 instead of 0.5: ρ 0.77 → 0.79, BAS 0.656 → 0.638);
+    /// the same tightening cost the Celtic cells too much (BAS under 0.30 on 22 songs, not 13).
+    fn speed_tolerance(self) -> f32 {
+        match self {
+            Style::Celtic => 0.5,
+            Style::HipHop => 0.3,
         }
     }
 
@@ -521,7 +530,7 @@ fn fill_bar(figure: &mut Figure, beats: u32, energy: f32, dice: &mut Noise) {
         if choices.is_empty() {
             choices = CELTIC.iter().filter(fits).map(Piece::Cell).collect();
         }
-        let cell = weighted_pick(&choices, target_speed(Style::Celtic, energy), false, dice);
+        let cell = weighted_pick(&choices, Style::Celtic, energy, false, dice);
         figure.push(cell);
         left -= cell.beats();
     }
@@ -543,7 +552,7 @@ fn fill_grooves(figure: &mut Figure, bars: &[BarSlot], calm: bool, dice: &mut No
         if choices.is_empty() {
             choices = HIPHOP.iter().filter(fits).map(piece).collect();
         }
-        figure.push(weighted_pick(&choices, target_speed(Style::HipHop, energy), triple, dice));
+        figure.push(weighted_pick(&choices, Style::HipHop, energy, triple, dice));
     }
 }
 
@@ -559,12 +568,14 @@ fn target_speed(style: Style, energy: f32) -> f32 {
     (low.ln() + energy.clamp(0.0, 1.0) * (high.ln() - low.ln())).exp()
 }
 
-/// One of `choices`: the more likely the closer its speed is to `speed` and the better its
-/// accents fall on the beats (its Beat Align Score, in a metre whose weak beats follow each
-/// other where `triple`; every piece keeps a chance, for variety).
-fn weighted_pick(choices: &[Piece], speed: f32, triple: bool, dice: &mut Noise) -> Piece {
+/// One of `choices`: the more likely the closer its speed is to the one a bar of `energy` calls
+/// for in `style` and the better its accents fall on the beats (its Beat Align Score, in a
+/// metre whose weak beats follow each other where `triple`; every piece keeps a chance, for
+/// variety).
+fn weighted_pick(choices: &[Piece], style: Style, energy: f32, triple: bool, dice: &mut Noise) -> Piece {
+    let speed = target_speed(style, energy);
     let weight = |c: &Piece| {
-        let off = (c.speed().ln() - speed.ln()) / SPEED_TOLERANCE;
+        let off = (c.speed().ln() - speed.ln()) / style.speed_tolerance();
         (c.beat_align(triple) + BASE_WEIGHT) * (-off * off).exp()
     };
     let total: f32 = choices.iter().map(weight).sum();
