@@ -91,7 +91,7 @@ impl Style {
     }
 }
 
-/// One piece of a figure: a Celtic cell, or a hip-hop groove danced for a few bars.
+/// One piece of a figure: a Celtic cell, or a hip-hop groove danced for its bars.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Piece {
     /// A run of Celtic moves.
