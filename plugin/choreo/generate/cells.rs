@@ -13,6 +13,20 @@ pub enum Tier {
     Loud,
 }
 
+impl Tier {
+    /// The tier of a piece moving the joints at `speed` (m/s): soft below `soft_below`, loud
+    /// from `loud_from`.
+    pub fn of_speed(speed: f32, soft_below: f32, loud_from: f32) -> Tier {
+        if speed < soft_below {
+            Tier::Soft
+        } else if speed < loud_from {
+            Tier::Steady
+        } else {
+            Tier::Loud
+        }
+    }
+}
+
 /// A run of moves the generator places as a unit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cell {
@@ -44,13 +58,7 @@ const LOUD_FROM: f32 = 0.65;
 impl Cell {
     /// The music it suits, from its speed.
     pub fn tier(&self) -> Tier {
-        if self.speed < SOFT_BELOW {
-            Tier::Soft
-        } else if self.speed < LOUD_FROM {
-            Tier::Steady
-        } else {
-            Tier::Loud
-        }
+        Tier::of_speed(self.speed, SOFT_BELOW, LOUD_FROM)
     }
 }
 

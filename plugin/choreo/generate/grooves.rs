@@ -46,13 +46,7 @@ impl Groove {
 
     /// The music it suits, from its speed.
     pub fn tier(&self) -> Tier {
-        if self.speed < SOFT_BELOW {
-            Tier::Soft
-        } else if self.speed < LOUD_FROM {
-            Tier::Steady
-        } else {
-            Tier::Loud
-        }
+        Tier::of_speed(self.speed, SOFT_BELOW, LOUD_FROM)
     }
 }
 
