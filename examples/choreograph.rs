@@ -94,7 +94,13 @@ fn run() -> Result<(), String> {
         let section = &choice.section;
         let bars = &structure.bars[section.first_bar as usize..(section.first_bar + section.bars) as usize];
         let energy = bars.iter().map(|b| b.energy).sum::<f32>() / bars.len().max(1) as f32;
-        let tiers: Vec<String> = choice.tiers.iter().map(|t| format!("{t:?}")).collect();
+        // A phrase danced half-time (a move a beat) is marked with a `/2`.
+        let tiers: Vec<String> = choice
+            .tiers
+            .iter()
+            .zip(&choice.half_time)
+            .map(|(t, &half)| format!("{t:?}{}", if half { "/2" } else { "" }))
+            .collect();
         println!(
             "  section {} at {:7.2} s, bars {:3}-{:3}, energy {energy:.2}{}: {}",
             section.label,

@@ -29,10 +29,20 @@ pub struct DanceAst {
 /// One statement of a sequence script.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum DanceItem {
-    /// `START f`, `START BEAT n`, `START BAR n`: a new segment.
-    Start(Spanned<StartPoint>),
+    /// `START f`, `START BEAT n`, `START BAR n`, each may be followed by `HALFTIME`: a new
+    /// segment.
+    Start(StartStmt),
     /// `NAME;`, `(NAME);` and their variants.
     Move(MoveStmt),
+}
+
+/// `START point [HALFTIME]`: where a segment begins, and whether its beats are two of the song's.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StartStmt {
+    /// Where the segment begins, as written.
+    pub point: Spanned<StartPoint>,
+    /// `HALFTIME` was written: each beat of the segment's moves lasts two beats of the song.
+    pub half_time: bool,
 }
 
 /// `{^} NAME {^} [: PART {^}] [N] {^} ;`, or the same in brackets (a sub-movement).

@@ -1,6 +1,6 @@
 //! Parser of sequence scripts (`.dance`) and user routine files (thesis §5.2.2, SPEC §5.2).
 
-use super::ast::{DanceAst, DanceItem, MoveStmt, Spanned};
+use super::ast::{DanceAst, DanceItem, MoveStmt, Spanned, StartStmt};
 use super::diagnostic::Diagnostic;
 use super::lexer::TokenKind;
 use super::parser::Parser;
@@ -20,8 +20,12 @@ pub fn parse_dance(file: &str, text: &str) -> (DanceAst, Vec<Diagnostic>) {
             TokenKind::Word if p.at_keyword("START") => {
                 p.next();
                 // On a bad number nothing more is skipped: what follows is read as usual.
-                if let Some(start) = p.start_point(t.span) {
-                    items.push(DanceItem::Start(start));
+                if let Some(point) = p.start_point(t.span) {
+                    let half_time = p.at_keyword("HALFTIME");
+                    if half_time {
+                        p.next();
+                    }
+                    items.push(DanceItem::Start(StartStmt { point, half_time }));
                 }
                 if p.peek().kind == TokenKind::Semicolon {
                     p.next();
@@ -127,8 +131,8 @@ mod tests {
         let ast = parse_ok(
             "START 1\nWAIT 3;\nSIDESTEP 10;\nLIFTLEG: RightLeg;\n(^^HOP);\nDROPLEG: RightLeg;\nTURN: Left 4;\n^^STAMP^: LeftLeg;",
         );
-        let start = Spanned::new(StartPoint::Frame(1), super::super::diagnostic::Span::new(0, 7));
-        assert_eq!(ast.items[0], DanceItem::Start(start));
+        let point = Spanned::new(StartPoint::Frame(1), super::super::diagnostic::Span::new(0, 7));
+        assert_eq!(ast.items[0], DanceItem::Start(StartStmt { point, half_time: false }));
         let m = moves(&ast);
         assert_eq!(m.len(), 7);
         assert_eq!((m[0].name.value.as_str(), m[0].count.as_ref().map(|c| c.value)), ("WAIT", Some(3)));
@@ -147,21 +151,31 @@ mod tests {
     }
 
     #[test]
-    fn start_takes_a_frame_a_beat_or_a_bar() {
-        let ast = parse_ok("START 505 HOP; start beat 41; HOP; START BAR 11\nHOP;");
-        let starts: Vec<StartPoint> = ast
+    fn start_takes_a_frame_a_beat_or_a_bar_and_halftime() {
+        let ast =
+            parse_ok("START 505 HOP; start beat 41; HOP; START BAR 11 HALFTIME\nHOP; START BAR 12 halftime; HOP;");
+        let starts: Vec<(StartPoint, bool)> = ast
             .items
             .iter()
             .filter_map(|i| match i {
-                DanceItem::Start(s) => Some(s.value),
+                DanceItem::Start(s) => Some((s.point.value, s.half_time)),
                 DanceItem::Move(_) => None,
             })
             .collect();
-        assert_eq!(starts, [StartPoint::Frame(505), StartPoint::Beat(41), StartPoint::Bar(11)]);
+        let expected = [
+            (StartPoint::Frame(505), false),
+            (StartPoint::Beat(41), false),
+            (StartPoint::Bar(11), true),
+            (StartPoint::Bar(12), true),
+        ];
+        assert_eq!(starts, expected);
         let (ast, diags) = parse_dance("t.dance", "START BAR 0 HOP; START BEAT HOP;");
         assert_eq!(
             ast.items[0],
-            DanceItem::Start(Spanned::new(StartPoint::Bar(1), super::super::diagnostic::Span::new(0, 11)))
+            DanceItem::Start(StartStmt {
+                point: Spanned::new(StartPoint::Bar(1), super::super::diagnostic::Span::new(0, 11)),
+                half_time: false
+            })
         );
         assert_eq!(diags.len(), 2, "{diags:?}");
         assert!(diags[0].message == "bars count from 1: START BAR 0 is read as START BAR 1" && !diags[0].is_error());

@@ -72,9 +72,10 @@ pub struct DancePlan {
 pub struct Segment {
     /// `START f`, `START BEAT n` or `START BAR n`: where this segment begins.
     pub start: Option<StartPoint>,
-    /// Movements in time order of their slots; beats are relative to the segment start.
+    /// Movements in time order of their slots; song beats relative to the segment start (a
+    /// `HALFTIME` segment's moves already take twice the beats they are written with).
     pub moves: Vec<PlannedMove>,
-    /// Length of the segment in beats (the end of its last slot).
+    /// Length of the segment in song beats (the end of its last slot).
     pub length: f64,
     /// Where its `START` was written (`None` for moves before the first `START`).
     #[serde(default)]

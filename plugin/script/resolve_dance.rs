@@ -53,6 +53,18 @@ struct Block {
     length: f64,
 }
 
+impl Block {
+    /// Every time in it `factor` times as long (a `HALFTIME` segment: 2).
+    fn stretch(&mut self, factor: f64) {
+        for m in &mut self.moves {
+            for t in [&mut m.slot_start, &mut m.slot_end, &mut m.start, &mut m.end] {
+                *t *= factor;
+            }
+        }
+        self.length *= factor;
+    }
+}
+
 /// A routine's expansion: one performance and what follows the last of a run.
 #[derive(Debug, Default)]
 struct RoutineBlocks {
@@ -126,9 +138,10 @@ impl<'a> DanceResolver<'a> {
     pub fn resolve_ast(&mut self, file: &str, text: &str, ast: &DanceAst) -> DancePlan {
         let src = SourceFile::new(file, text);
         let mut segments = Vec::new();
-        type Pending<'s> = (Option<StartPoint>, Option<SourceLocation>, Vec<&'s MoveStmt>);
-        let mut current: Pending = (None, None, Vec::new());
-        let mut flush = |this: &mut Self, (start, origin, stmts): Pending| {
+        // The START's point, where it was written, whether it is HALFTIME, and its movements.
+        type Pending<'s> = (Option<StartPoint>, Option<SourceLocation>, bool, Vec<&'s MoveStmt>);
+        let mut current: Pending = (None, None, false, Vec::new());
+        let mut flush = |this: &mut Self, (start, origin, half_time, stmts): Pending| {
             if start.is_none() && stmts.is_empty() {
                 return;
             }
@@ -137,7 +150,10 @@ impl<'a> DanceResolver<'a> {
             {
                 this.diagnostics.push(Diagnostic::at(Severity::Warning, at, "START with no movements after it"));
             }
-            let block = this.sequence(&src, &stmts, false);
+            let mut block = this.sequence(&src, &stmts, false);
+            if half_time {
+                block.stretch(2.0);
+            }
             // A sub-movement longer than its main movement may end after the last main slot.
             let length = block.moves.iter().map(|m| m.slot_end).fold(block.length, f64::max);
             segments.push(Segment { start, moves: sorted(block.moves), length, origin });
@@ -145,10 +161,11 @@ impl<'a> DanceResolver<'a> {
         for item in &ast.items {
             match item {
                 DanceItem::Start(start) => {
-                    let next = (Some(start.value), Some(src.location(start.span)), Vec::new());
+                    let next =
+                        (Some(start.point.value), Some(src.location(start.point.span)), start.half_time, Vec::new());
                     flush(self, std::mem::replace(&mut current, next));
                 }
-                DanceItem::Move(stmt) => current.2.push(stmt),
+                DanceItem::Move(stmt) => current.3.push(stmt),
             }
         }
         flush(self, current);
@@ -449,7 +466,7 @@ impl<'a> DanceResolver<'a> {
             match item {
                 DanceItem::Start(start) => {
                     let msg = "START has no meaning in a routine and is ignored";
-                    self.diagnostics.push(src.warning(start.span, msg));
+                    self.diagnostics.push(src.warning(start.point.span, msg));
                 }
                 DanceItem::Move(m) => stmts.push(m),
             }
@@ -586,6 +603,18 @@ mod tests {
         assert_eq!(p.segments[1].origin.as_ref().map(|o| o.line), Some(2));
         let turn = TurnSpec { direction: TurnDirection::Right, quarters: 2 };
         assert!(p.segments[1].moves.iter().all(|m| m.turn == Some(turn)));
+    }
+
+    #[test]
+    fn a_halftime_segment_takes_two_song_beats_for_each_of_its_beats() {
+        let written = plan("START BAR 1\n^HOP; (^SHORTHOP); STAMP: LeftLeg^;\nSTART BAR 2\nHOP;");
+        let slow = plan("START BAR 1 HALFTIME\n^HOP; (^SHORTHOP); STAMP: LeftLeg^;\nSTART BAR 2\nHOP;");
+        assert_eq!(slow.segments[0].length, 2.0 * written.segments[0].length);
+        for (a, b) in written.segments[0].moves.iter().zip(&slow.segments[0].moves) {
+            let times = |m: &PlannedMove| [m.slot_start, m.slot_end, m.start, m.end];
+            assert_eq!(times(a).map(|t| 2.0 * t), times(b), "{} (rests stretch too)", a.name);
+        }
+        assert_eq!(slow.segments[1], written.segments[1], "only the segment its START marks");
     }
 
     #[test]

@@ -38,6 +38,14 @@ const NEIGHBOUR_TIER: f32 = 0.1;
 /// How many bars a hip-hop groove is danced for before the next one (one: the grooves follow
 /// each bar's energy, which lifted the energy ρ from 0.68 to 0.77 on the development songs).
 const GROOVE_BARS: usize = 1;
+/// From this tempo (beats per minute) a Celtic phrase quieter than [`HALF_TIME_BELOW_ENERGY`] is
+/// danced half-time (`START BAR n HALFTIME`): a move a beat instead of two, as a step dancer does
+/// to a fast reel. Two moves a beat crowd together there, and their accents fall between the
+/// beats.
+const HALF_TIME_FROM_BPM: f64 = 135.0;
+/// A phrase of a fast song is danced half-time below this energy (the mean of its bars', 0..=1):
+/// the quieter phrases at half the pace, the louder ones at the song's.
+const HALF_TIME_BELOW_ENERGY: f32 = 0.5;
 
 /// The style a generated troupe dances.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -139,8 +147,11 @@ impl Piece {
         }
     }
 
-    fn beat_align(&self, triple: bool) -> f32 {
+    /// Its Beat Align Score: danced half-time where `half_time` (0 for a cell that is not
+    /// danced so), in a metre whose weak beats follow each other where `triple`.
+    fn beat_align(&self, triple: bool, half_time: bool) -> f32 {
         match self {
+            Piece::Cell(cell) if half_time => cell.half_time_align.unwrap_or(0.0),
             Piece::Cell(cell) => cell.beat_align,
             Piece::Groove { groove, .. } if triple => groove.triple_align,
             Piece::Groove { groove, .. } => groove.beat_align,
@@ -263,6 +274,8 @@ pub struct SectionChoice {
     pub start: f64,
     /// The tier of each of its phrases.
     pub tiers: Vec<Tier>,
+    /// Whether each of its phrases is danced half-time (Celtic: a move a beat).
+    pub half_time: Vec<bool>,
     /// Whether it repeats the figures of an earlier section with its label.
     pub repeat: bool,
     /// Each phrase's figure (the first dance's): its pieces in order.
@@ -287,7 +300,7 @@ type Figure = Vec<Piece>;
 pub fn generate(map: &BeatMap, name: &str, options: &GenerateOptions) -> GeneratedTroupe {
     let dancers = options.dancers.max(1);
     let style = options.style;
-    let layout = Layout::of(map);
+    let layout = Layout::of(map, style);
     let parts: Vec<(String, Vec<Figure>)> = match options.relation {
         Relation::Unison | Relation::Canon { .. } | Relation::Mirror => {
             vec![(format!("{name}_dance"), figures(&layout, style, options.seed))]
@@ -331,6 +344,7 @@ pub fn generate(map: &BeatMap, name: &str, options: &GenerateOptions) -> Generat
             section: s.section.clone(),
             start: map.seconds_at(map.bar_start(s.section.first_bar)),
             tiers: s.phrases.iter().map(|&p| tier_of(&first_figures[p])).collect(),
+            half_time: s.phrases.iter().map(|&p| layout.phrases[p].half_time).collect(),
             repeat: s.repeats.is_some(),
             figures: s.phrases.iter().map(|&p| first_figures[p].clone()).collect(),
         })
@@ -345,10 +359,13 @@ struct Layout {
     sections: Vec<SectionSlot>,
 }
 
-/// One phrase: where it starts, and its bars.
+/// One phrase: where it starts, its bars, its tempo (beats per minute) and whether it is danced
+/// half-time.
 struct PhraseSlot {
     first_bar: u32,
     bars: Vec<BarSlot>,
+    bpm: f32,
+    half_time: bool,
 }
 
 /// One bar: how many beats it has, how much is going on in the music there (0..=1), and
@@ -361,8 +378,14 @@ struct BarSlot {
 }
 
 impl PhraseSlot {
+    /// The beats its figure fills: the song's, or half as many danced half-time.
     fn beats(&self) -> u32 {
-        self.bars.iter().map(|b| b.beats).sum()
+        self.bars.iter().map(|b| self.figure_beats(b)).sum()
+    }
+
+    /// The beats of the figure in `bar`, one of its bars.
+    fn figure_beats(&self, bar: &BarSlot) -> u32 {
+        if self.half_time { bar.beats / 2 } else { bar.beats }
     }
 }
 
@@ -375,7 +398,7 @@ struct SectionSlot {
 }
 
 impl Layout {
-    fn of(map: &BeatMap) -> Self {
+    fn of(map: &BeatMap, style: Style) -> Self {
         let structure = &map.structure;
         let bar_count = map.bar_count();
         // A map without a structure (a known tempo, no audio): phrases of four bars, one section.
@@ -403,11 +426,18 @@ impl Layout {
                 weak_in_a_row: (first as usize..next as usize).any(|k| weak(k) && weak(k + 1)),
             }
         };
-        let slots: Vec<PhraseSlot> = phrases
+        let mut slots: Vec<PhraseSlot> = phrases
             .iter()
-            .map(|p| PhraseSlot {
-                first_bar: p.first_bar,
-                bars: (p.first_bar..p.first_bar + p.bars).map(bar).collect(),
+            .map(|p| {
+                let bars: Vec<BarSlot> = (p.first_bar..p.first_bar + p.bars).map(bar).collect();
+                let (first, next) = (map.bar_start(p.first_bar), map.bar_start(p.first_bar + p.bars).min(end));
+                let bpm = 60.0 * (next - first) / (map.seconds_at(next) - map.seconds_at(first));
+                let energy = bars.iter().map(|b| b.energy).sum::<f32>() / bars.len().max(1) as f32;
+                let half_time = style == Style::Celtic
+                    && bpm >= HALF_TIME_FROM_BPM
+                    && energy < HALF_TIME_BELOW_ENERGY
+                    && bars.iter().all(|b| b.beats % 2 == 0);
+                PhraseSlot { first_bar: p.first_bar, bars, bpm: bpm as f32, half_time }
             })
             .collect();
         let mut section_slots: Vec<SectionSlot> = Vec::new();
@@ -416,6 +446,14 @@ impl Layout {
             let phrases: Vec<usize> =
                 (0..slots.len()).filter(|&p| (section.first_bar..end).contains(&slots[p].first_bar)).collect();
             let repeats = section_slots.iter().position(|s| s.section.label == section.label);
+            // A repeat is danced at the pace of what it repeats, so that it looks the same.
+            if let Some(earlier) = repeats.map(|s| &section_slots[s].phrases).filter(|e| !e.is_empty()) {
+                for (k, &p) in phrases.iter().enumerate() {
+                    let like = &slots[earlier[k % earlier.len()]];
+                    let half_time = like.half_time && slots[p].bars.iter().all(|b| b.beats % 2 == 0);
+                    slots[p].half_time = half_time;
+                }
+            }
             section_slots.push(SectionSlot { section, phrases, repeats });
         }
         Layout { phrases: slots, sections: section_slots }
@@ -434,7 +472,7 @@ fn figures(layout: &Layout, style: Style, seed: u64) -> Vec<Figure> {
             let earlier = section.repeats.map(|s| &layout.sections[s].phrases).filter(|e| !e.is_empty());
             out[p] = match earlier {
                 Some(earlier) => refit(&out[earlier[k % earlier.len()]], phrase, style, &mut dice),
-                None => new_figure(&phrase.bars, false, style, &mut dice),
+                None => new_figure(phrase, false, style, &mut dice),
             };
         }
     }
@@ -458,7 +496,7 @@ fn refit(earlier: &Figure, phrase: &PhraseSlot, style: Style, dice: &mut Noise) 
             let left = beats - figure_beats(&figure);
             if left > 0 {
                 let energy = phrase.bars.last().map_or(0.5, |b| b.energy);
-                fill_bar(&mut figure, left, energy, dice);
+                fill_bar(&mut figure, left, energy, phrase, dice);
             }
         }
         Style::HipHop => {
@@ -503,34 +541,42 @@ fn figure_beats(figure: &Figure) -> u32 {
 /// throughout) — a piece of a neighbouring tier now and then, and any tier where the bar's own
 /// has no piece that fits — never a piece twice in a row: Celtic cells bar by bar, a hip-hop
 /// groove every [`GROOVE_BARS`] bars.
-fn new_figure(bars: &[BarSlot], calm: bool, style: Style, dice: &mut Noise) -> Figure {
+fn new_figure(phrase: &PhraseSlot, calm: bool, style: Style, dice: &mut Noise) -> Figure {
     let mut figure: Figure = Vec::new();
     match style {
         Style::Celtic => {
-            for bar in bars {
+            for bar in &phrase.bars {
                 let energy = if calm { 0.0 } else { bar.energy };
-                fill_bar(&mut figure, bar.beats, energy, dice);
+                fill_bar(&mut figure, phrase.figure_beats(bar), energy, phrase, dice);
             }
         }
-        Style::HipHop => fill_grooves(&mut figure, bars, calm, dice),
+        Style::HipHop => fill_grooves(&mut figure, &phrase.bars, calm, dice),
     }
     figure
 }
 
-/// Appends cells for a bar of `beats` beats and `energy` to `figure`.
-fn fill_bar(figure: &mut Figure, beats: u32, energy: f32, dice: &mut Noise) {
+/// Appends cells for a bar of `beats` beats and `energy` of `phrase` to `figure`: only cells
+/// whose strikes stay on the grid at the phrase's pace (its tempo, half-time or not).
+fn fill_bar(figure: &mut Figure, beats: u32, energy: f32, phrase: &PhraseSlot, dice: &mut Noise) {
     let tier = tier_for(energy);
+    let half_time = phrase.half_time;
+    let pace_bpm = if half_time { phrase.bpm / 2.0 } else { phrase.bpm };
     let mut left = beats;
     while left > 0 {
         let previous = figure.last().copied();
-        let fits = |c: &&Cell| c.beats <= left && previous.is_none_or(|p| p.text() != c.text);
+        let fits = |c: &&Cell| {
+            c.beats <= left
+                && previous.is_none_or(|p| p.text() != c.text)
+                && (!half_time || c.half_time_align.is_some())
+                && c.slowest_bpm <= pace_bpm
+        };
         let wanted = if unit(dice) < NEIGHBOUR_TIER { neighbour(tier, dice) } else { tier };
         let mut choices: Vec<Piece> =
             CELTIC.iter().filter(|c| c.tier() == wanted).filter(fits).map(Piece::Cell).collect();
         if choices.is_empty() {
             choices = CELTIC.iter().filter(fits).map(Piece::Cell).collect();
         }
-        let cell = weighted_pick(&choices, Style::Celtic, energy, false, dice);
+        let cell = weighted_pick(&choices, Style::Celtic, energy, (false, half_time), dice);
         figure.push(cell);
         left -= cell.beats();
     }
@@ -552,7 +598,7 @@ fn fill_grooves(figure: &mut Figure, bars: &[BarSlot], calm: bool, dice: &mut No
         if choices.is_empty() {
             choices = HIPHOP.iter().filter(fits).map(piece).collect();
         }
-        figure.push(weighted_pick(&choices, Style::HipHop, energy, triple, dice));
+        figure.push(weighted_pick(&choices, Style::HipHop, energy, (triple, false), dice));
     }
 }
 
@@ -569,14 +615,20 @@ fn target_speed(style: Style, energy: f32) -> f32 {
 }
 
 /// One of `choices`: the more likely the closer its speed is to the one a bar of `energy` calls
-/// for in `style` and the better its accents fall on the beats (its Beat Align Score, in a
-/// metre whose weak beats follow each other where `triple`; every piece keeps a chance, for
-/// variety).
-fn weighted_pick(choices: &[Piece], style: Style, energy: f32, triple: bool, dice: &mut Noise) -> Piece {
+/// for in `style` and the better its accents fall on the beats (its Beat Align Score as
+/// `(triple, half_time)` say it is danced, see [`Piece::beat_align`]; every piece keeps a chance,
+/// for variety).
+fn weighted_pick(
+    choices: &[Piece],
+    style: Style,
+    energy: f32,
+    (triple, half_time): (bool, bool),
+    dice: &mut Noise,
+) -> Piece {
     let speed = target_speed(style, energy);
     let weight = |c: &Piece| {
         let off = (c.speed().ln() - speed.ln()) / style.speed_tolerance();
-        (c.beat_align(triple) + BASE_WEIGHT) * (-off * off).exp()
+        (c.beat_align(triple, half_time) + BASE_WEIGHT) * (-off * off).exp()
     };
     let total: f32 = choices.iter().map(weight).sum();
     let mut at = unit(dice) * total;
@@ -609,14 +661,14 @@ fn unit(dice: &mut Noise) -> f32 {
 /// other dances, and both dance together in the last phrase of each section.
 fn call_and_response(lead: &[Figure], layout: &Layout, style: Style) -> (Vec<Figure>, Vec<Figure>) {
     let mut dice = Noise::new(0xCA11);
-    let marking = |phrase: &PhraseSlot, dice: &mut Noise| new_figure(&phrase.bars, true, style, dice);
+    let marking = |phrase: &PhraseSlot, dice: &mut Noise| new_figure(phrase, true, style, dice);
     let mut call = lead.to_vec();
     let mut response = lead.to_vec();
     for section in &layout.sections {
         for pair in section.phrases.chunks(2) {
             if let [first, second] = *pair {
                 let (a, b) = (&layout.phrases[first], &layout.phrases[second]);
-                if a.beats() == b.beats() {
+                if a.beats() == b.beats() && a.half_time == b.half_time {
                     response[first] = marking(a, &mut dice);
                     response[second] = lead[first].clone();
                     call[second] = marking(b, &mut dice);
@@ -644,7 +696,8 @@ fn script_text(layout: &Layout, figures: &[Figure], map: &BeatMap, style: Style)
             match style {
                 Style::Celtic => {
                     let cells: Vec<&str> = figures[p].iter().map(Piece::text).collect();
-                    let _ = writeln!(text, "START BAR {}\n{}", phrase.first_bar + 1, cells.join(" "));
+                    let pace = if phrase.half_time { " HALFTIME" } else { "" };
+                    let _ = writeln!(text, "START BAR {}{pace}\n{}", phrase.first_bar + 1, cells.join(" "));
                 }
                 Style::HipHop => {
                     let mut bar = phrase.first_bar + 1;

@@ -1,4 +1,5 @@
 use super::*;
+use crate::analysis::structure::BarInfo;
 use crate::choreo::{Compilers, compile_troupe, idle_warnings};
 
 /// A minute at 120 BPM in 4/4 with no structure: phrases of four bars, one section.
@@ -74,5 +75,48 @@ fn a_hiphop_troupe_maps_groove_scripts_that_dance_every_beat_in_any_metre() {
                 }));
             }
         }
+    }
+}
+
+#[test]
+fn a_fast_song_is_danced_half_time_where_it_is_quiet() {
+    // A minute in 4/4 (whole bars), its first half quiet and its second loud: at 160 BPM the
+    // quiet phrases are danced half-time, a move a beat, and the loud ones two moves a beat; at
+    // 120 BPM every phrase two moves a beat.
+    for bpm in [160.0, 120.0] {
+        let mut map = BeatMap::constant_tempo(bpm, 60.2, 0.5, 4);
+        let bars = map.bar_count();
+        map.structure.bars = (0..bars)
+            .map(|b| {
+                let loud = b >= bars / 2;
+                let start = map.seconds_at(map.bar_start(b));
+                BarInfo { start, energy: if loud { 0.8 } else { 0.2 }, loudness_db: if loud { -10.0 } else { -30.0 } }
+            })
+            .collect();
+        let generated = generate(&map, "song", &options(Relation::Unison, 2, 4));
+        let text = &generated.scripts[0].1;
+        for line in text.lines().filter(|l| l.starts_with("START BAR ")) {
+            let bar: u32 = line["START BAR ".len()..].split(' ').next().unwrap().parse().unwrap();
+            let quiet = bar - 1 < bars / 2;
+            assert_eq!(line.ends_with(" HALFTIME"), bpm > 150.0 && quiet, "{bpm} BPM: {line}");
+        }
+        let resolved = generated.resolve(&StyleRegistry::builtin());
+        assert!(resolved.diagnostics.is_empty(), "{}", resolved.render_diagnostics());
+        let characters = compile_troupe(&resolved.value, &map, &Compilers::builtin(), &Default::default(), 1);
+        let timeline = &characters[0].timeline;
+        assert!(characters[0].warnings.is_empty() && idle_warnings(timeline, &map).is_empty(), "{bpm} BPM");
+        // Main movements a beat, in each half.
+        let half = map.seconds_at(map.bar_start(bars / 2));
+        let per_beat = |quiet: bool| {
+            let main = timeline.moves.iter().enumerate().filter(|&(i, m)| m.main == i && (m.start < half) == quiet);
+            main.count() as f64 / (map.beats.len() / 2) as f64
+        };
+        let slow = bpm > 150.0;
+        assert!(
+            (per_beat(true) < 1.3) == slow && per_beat(false) > 1.6,
+            "{bpm} BPM: {} {}",
+            per_beat(true),
+            per_beat(false)
+        );
     }
 }
