@@ -38,6 +38,9 @@ const NEIGHBOUR_TIER: f32 = 0.1;
 /// How many bars a hip-hop groove is danced for before the next one (one: the grooves follow
 /// each bar's energy, which lifted the energy ρ from 0.68 to 0.77 on the development songs).
 const GROOVE_BARS: usize = 1;
+/// No written move more than this many times in a row, from phrase to phrase too (`HOP 2;` after
+/// a cell that ends with a hop would make three).
+const MAX_RUN: usize = 4;
 /// From this tempo (beats per minute) a Celtic phrase quieter than [`HALF_TIME_BELOW_ENERGY`] is
 /// danced half-time (`START BAR n HALFTIME`): a move a beat instead of two, as a step dancer does
 /// to a fast reel. Two moves a beat crowd together there, and their accents fall between the
@@ -470,9 +473,10 @@ fn figures(layout: &Layout, style: Style, seed: u64) -> Vec<Figure> {
         for (k, &p) in section.phrases.iter().enumerate() {
             let phrase = &layout.phrases[p];
             let earlier = section.repeats.map(|s| &layout.sections[s].phrases).filter(|e| !e.is_empty());
+            let before = p.checked_sub(1).map_or(&[][..], |q| &out[q][..]);
             out[p] = match earlier {
                 Some(earlier) => refit(&out[earlier[k % earlier.len()]], phrase, style, &mut dice),
-                None => new_figure(phrase, false, style, &mut dice),
+                None => new_figure(phrase, before, false, style, &mut dice),
             };
         }
     }
@@ -496,7 +500,7 @@ fn refit(earlier: &Figure, phrase: &PhraseSlot, style: Style, dice: &mut Noise) 
             let left = beats - figure_beats(&figure);
             if left > 0 {
                 let energy = phrase.bars.last().map_or(0.5, |b| b.energy);
-                fill_bar(&mut figure, left, energy, phrase, dice);
+                fill_bar(&mut figure, &[], left, energy, phrase, dice);
             }
         }
         Style::HipHop => {
@@ -541,13 +545,13 @@ fn figure_beats(figure: &Figure) -> u32 {
 /// throughout) — a piece of a neighbouring tier now and then, and any tier where the bar's own
 /// has no piece that fits — never a piece twice in a row: Celtic cells bar by bar, a hip-hop
 /// groove every [`GROOVE_BARS`] bars.
-fn new_figure(phrase: &PhraseSlot, calm: bool, style: Style, dice: &mut Noise) -> Figure {
+fn new_figure(phrase: &PhraseSlot, before: &[Piece], calm: bool, style: Style, dice: &mut Noise) -> Figure {
     let mut figure: Figure = Vec::new();
     match style {
         Style::Celtic => {
             for bar in &phrase.bars {
                 let energy = if calm { 0.0 } else { bar.energy };
-                fill_bar(&mut figure, phrase.figure_beats(bar), energy, phrase, dice);
+                fill_bar(&mut figure, before, phrase.figure_beats(bar), energy, phrase, dice);
             }
         }
         Style::HipHop => fill_grooves(&mut figure, &phrase.bars, calm, dice),
@@ -555,20 +559,25 @@ fn new_figure(phrase: &PhraseSlot, calm: bool, style: Style, dice: &mut Noise) -
     figure
 }
 
-/// Appends cells for a bar of `beats` beats and `energy` of `phrase` to `figure`: only cells
-/// whose strikes stay on the grid at the phrase's pace (its tempo, half-time or not).
-fn fill_bar(figure: &mut Figure, beats: u32, energy: f32, phrase: &PhraseSlot, dice: &mut Noise) {
+/// Appends cells for a bar of `beats` beats and `energy` of `phrase` to `figure` (which follows
+/// the pieces `before`): only cells whose strikes stay on the grid at the phrase's pace (its
+/// tempo, half-time or not), and that make no move run on more than [`MAX_RUN`] times.
+fn fill_bar(figure: &mut Figure, before: &[Piece], beats: u32, energy: f32, phrase: &PhraseSlot, dice: &mut Noise) {
     let tier = tier_for(energy);
     let half_time = phrase.half_time;
     let pace_bpm = if half_time { phrase.bpm / 2.0 } else { phrase.bpm };
     let mut left = beats;
     while left > 0 {
         let previous = figure.last().copied();
+        let danced: Vec<&str> = before.iter().chain(figure.iter()).flat_map(|p| written_moves(p.text())).collect();
+        let tail = &danced[danced.len().saturating_sub(MAX_RUN)..];
         let fits = |c: &&Cell| {
+            let moves: Vec<&str> = tail.iter().copied().chain(written_moves(c.text)).collect();
             c.beats <= left
                 && previous.is_none_or(|p| p.text() != c.text)
                 && (!half_time || c.half_time_align.is_some())
                 && c.slowest_bpm <= pace_bpm
+                && moves.chunk_by(|a, b| a == b).all(|run| run.len() <= MAX_RUN)
         };
         let wanted = if unit(dice) < NEIGHBOUR_TIER { neighbour(tier, dice) } else { tier };
         let mut choices: Vec<Piece> =
@@ -580,6 +589,20 @@ fn fill_bar(figure: &mut Figure, beats: u32, energy: f32, phrase: &PhraseSlot, d
         figure.push(cell);
         left -= cell.beats();
     }
+}
+
+/// The moves of a cell's text as danced one after another, each repeat counted (`HOP 2;` is two
+/// hops; in `TURN: Left 4;` the number counts quarter turns).
+fn written_moves(text: &str) -> impl Iterator<Item = &str> {
+    text.split(';').map(str::trim).filter(|s| !s.is_empty()).flat_map(|statement| {
+        let name = statement.split([' ', ':']).next().unwrap_or(statement);
+        let count = if statement.contains(':') {
+            1
+        } else {
+            statement.rsplit(' ').next().and_then(|n| n.parse().ok()).unwrap_or(1)
+        };
+        std::iter::repeat_n(name, count)
+    })
 }
 
 /// Appends a groove for every [`GROOVE_BARS`] of `bars` to `figure`, each for the mean energy
@@ -661,7 +684,7 @@ fn unit(dice: &mut Noise) -> f32 {
 /// other dances, and both dance together in the last phrase of each section.
 fn call_and_response(lead: &[Figure], layout: &Layout, style: Style) -> (Vec<Figure>, Vec<Figure>) {
     let mut dice = Noise::new(0xCA11);
-    let marking = |phrase: &PhraseSlot, dice: &mut Noise| new_figure(phrase, true, style, dice);
+    let marking = |phrase: &PhraseSlot, dice: &mut Noise| new_figure(phrase, &[], true, style, dice);
     let mut call = lead.to_vec();
     let mut response = lead.to_vec();
     for section in &layout.sections {

@@ -120,3 +120,22 @@ fn a_fast_song_is_danced_half_time_where_it_is_quiet() {
         );
     }
 }
+
+#[test]
+fn no_move_is_danced_more_than_four_times_in_a_row() {
+    // Loud fast bars, where the hops are drawn most, for many seeds.
+    let mut map = BeatMap::constant_tempo(150.0, 60.0, 0.5, 4);
+    map.structure.bars = (0..map.bar_count())
+        .map(|b| BarInfo { start: map.seconds_at(map.bar_start(b)), energy: 0.9, loudness_db: -10.0 })
+        .collect();
+    for seed in 1..=20 {
+        let generated = generate(&map, "song", &options(Relation::Unison, 1, seed));
+        let resolved = generated.resolve(&StyleRegistry::builtin());
+        let characters = compile_troupe(&resolved.value, &map, &Compilers::builtin(), &Default::default(), 1);
+        let moves = &characters[0].timeline.moves;
+        let main: Vec<&str> =
+            moves.iter().enumerate().filter(|&(i, m)| m.main == i).map(|(_, m)| m.name.as_str()).collect();
+        let longest = main.chunk_by(|a, b| a == b).map(<[&str]>::len).max().unwrap_or(0);
+        assert!(longest <= MAX_RUN, "seed {seed}: {longest} in a row\n{}", generated.scripts[0].1);
+    }
+}
