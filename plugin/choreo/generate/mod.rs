@@ -569,15 +569,17 @@ fn fill_bar(figure: &mut Figure, before: &[Piece], beats: u32, energy: f32, phra
     let mut left = beats;
     while left > 0 {
         let previous = figure.last().copied();
-        let danced: Vec<&str> = before.iter().chain(figure.iter()).flat_map(|p| written_moves(p.text())).collect();
-        let tail = &danced[danced.len().saturating_sub(MAX_RUN)..];
-        let fits = |c: &&Cell| {
+        let tail = last_moves(before.iter().chain(figure.iter()), MAX_RUN);
+        let runs_on = |c: &Cell| {
             let moves: Vec<&str> = tail.iter().copied().chain(written_moves(c.text)).collect();
+            moves.chunk_by(|a, b| a == b).any(|run| run.len() > MAX_RUN)
+        };
+        let fits = |c: &&Cell| {
             c.beats <= left
                 && previous.is_none_or(|p| p.text() != c.text)
                 && (!half_time || c.half_time_align.is_some())
                 && c.slowest_bpm <= pace_bpm
-                && moves.chunk_by(|a, b| a == b).all(|run| run.len() <= MAX_RUN)
+                && !runs_on(c)
         };
         let wanted = if unit(dice) < NEIGHBOUR_TIER { neighbour(tier, dice) } else { tier };
         let mut choices: Vec<Piece> =
@@ -603,6 +605,21 @@ fn written_moves(text: &str) -> impl Iterator<Item = &str> {
         };
         std::iter::repeat_n(name, count)
     })
+}
+
+/// The last `n` written moves of `pieces` (fewer where they have fewer), in order.
+fn last_moves<'a>(pieces: impl DoubleEndedIterator<Item = &'a Piece>, n: usize) -> Vec<&'static str> {
+    let mut last: Vec<&'static str> = Vec::with_capacity(n + 8);
+    for piece in pieces.rev() {
+        let moves: Vec<&'static str> = written_moves(piece.text()).collect();
+        last.extend(moves.into_iter().rev());
+        if last.len() >= n {
+            break;
+        }
+    }
+    last.truncate(n);
+    last.reverse();
+    last
 }
 
 /// Appends a groove for every [`GROOVE_BARS`] of `bars` to `figure`, each for the mean energy
