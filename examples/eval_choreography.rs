@@ -165,7 +165,7 @@ fn judge(song: &PathBuf, options: &GenerateOptions) -> Result<Row, String> {
         worst.4 = worst.4.min(m.lowest_foot * 1000.0);
         worst.5 = worst.5.max(m.backward_knee.to_degrees());
         worst.6 = worst.6.min(rho);
-        worst.7 = worst.7.max(longest_run(&c.timeline.moves));
+        worst.7 = worst.7.max(c.timeline.longest_run());
     }
     Ok(Row {
         name,
@@ -192,13 +192,6 @@ fn judge(song: &PathBuf, options: &GenerateOptions) -> Result<Row, String> {
 fn known_sections(song: &std::path::Path) -> Option<Vec<f64>> {
     let text = std::fs::read_to_string(song.with_extension("sections")).ok()?;
     text.lines().map(|line| line.split('\t').next()?.trim().parse().ok()).collect()
-}
-
-/// The longest run of one move (its sub-movements aside) in a row.
-fn longest_run(moves: &[TimedMove]) -> usize {
-    let main: Vec<&str> =
-        moves.iter().enumerate().filter(|(i, m)| m.main == *i).map(|(_, m)| m.name.as_str()).collect();
-    main.chunk_by(|a, b| a == b).map(<[&str]>::len).max().unwrap_or(0)
 }
 
 /// Of the beats in sections that repeat an earlier label, the share danced with the same

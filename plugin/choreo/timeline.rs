@@ -152,6 +152,14 @@ impl Timeline {
         self.moves.iter().map(|m| m.end.max(m.slot_end)).fold(0.0, f64::max)
     }
 
+    /// The most times one move follows itself among the main movements (sub-movements left
+    /// out): the generator's variety rule keeps it to four.
+    pub fn longest_run(&self) -> usize {
+        let main: Vec<&str> =
+            self.moves.iter().enumerate().filter(|&(i, m)| m.main == i).map(|(_, m)| m.name.as_str()).collect();
+        main.chunk_by(|a, b| a == b).map(<[&str]>::len).max().unwrap_or(0)
+    }
+
     /// The performed moves whose motion (rests excluded) runs at `t`.
     pub fn running_at(&self, t: f64) -> impl Iterator<Item = &TimedMove> {
         let until = self.moves.partition_point(|m| m.start <= t);

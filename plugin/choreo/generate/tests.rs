@@ -132,10 +132,7 @@ fn no_move_is_danced_more_than_four_times_in_a_row() {
         let generated = generate(&map, "song", &options(Relation::Unison, 1, seed));
         let resolved = generated.resolve(&StyleRegistry::builtin());
         let characters = compile_troupe(&resolved.value, &map, &Compilers::builtin(), &Default::default(), 1);
-        let moves = &characters[0].timeline.moves;
-        let main: Vec<&str> =
-            moves.iter().enumerate().filter(|&(i, m)| m.main == i).map(|(_, m)| m.name.as_str()).collect();
-        let longest = main.chunk_by(|a, b| a == b).map(<[&str]>::len).max().unwrap_or(0);
+        let longest = characters[0].timeline.longest_run();
         assert!(longest <= MAX_RUN, "seed {seed}: {longest} in a row\n{}", generated.scripts[0].1);
     }
 }
