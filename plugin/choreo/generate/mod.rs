@@ -143,23 +143,34 @@ impl Piece {
         }
     }
 
-    fn speed(&self) -> f32 {
-        match self {
+    /// How fast it moves the body (m/s) danced as `danced` says: half-time, every move takes
+    /// twice as long.
+    fn speed(&self, danced: Danced) -> f32 {
+        let speed = match self {
             Piece::Cell(cell) => cell.speed,
             Piece::Groove { groove, .. } => groove.speed,
-        }
+        };
+        if danced.half_time { speed / 2.0 } else { speed }
     }
 
-    /// Its Beat Align Score: danced half-time where `half_time` (0 for a cell that is not
-    /// danced so), in a metre whose weak beats follow each other where `triple`.
-    fn beat_align(&self, triple: bool, half_time: bool) -> f32 {
+    /// Its Beat Align Score danced as `danced` says (0 for a cell that is not danced half-time).
+    fn beat_align(&self, danced: Danced) -> f32 {
         match self {
-            Piece::Cell(cell) if half_time => cell.half_time_align.unwrap_or(0.0),
+            Piece::Cell(cell) if danced.half_time => cell.half_time_align.unwrap_or(0.0),
             Piece::Cell(cell) => cell.beat_align,
-            Piece::Groove { groove, .. } if triple => groove.triple_align,
+            Piece::Groove { groove, .. } if danced.triple => groove.triple_align,
             Piece::Groove { groove, .. } => groove.beat_align,
         }
     }
+}
+
+/// How a piece is danced where it is chosen.
+#[derive(Clone, Copy, Debug, Default)]
+struct Danced {
+    /// In a metre whose weak beats follow each other (3/4 and other odd metres).
+    triple: bool,
+    /// Half-time: a move a beat where it was written for two.
+    half_time: bool,
 }
 
 /// How the dancers of a troupe relate to each other.
@@ -383,13 +394,33 @@ struct BarSlot {
 impl PhraseSlot {
     /// The beats its figure fills: the song's, or half as many danced half-time.
     fn beats(&self) -> u32 {
-        self.bars.iter().map(|b| self.figure_beats(b)).sum()
+        let beats = self.bars.iter().map(|b| b.beats).sum::<u32>();
+        if self.half_time { beats / 2 } else { beats }
     }
 
-    /// The beats of the figure in `bar`, one of its bars.
-    fn figure_beats(&self, bar: &BarSlot) -> u32 {
-        if self.half_time { bar.beats / 2 } else { bar.beats }
+    /// The stretches its figure is filled in, each with its beats of the figure and its energy:
+    /// a bar each; danced half-time, bars taken together until their beats are even (a bar of
+    /// 4/4 gives two beats of the figure, two bars of 3/4 three, danced across the bar line).
+    fn stretches(&self) -> Vec<(u32, f32)> {
+        if !self.half_time {
+            return self.bars.iter().map(|b| (b.beats, b.energy)).collect();
+        }
+        let mut out = Vec::new();
+        let (mut beats, mut energy, mut bars) = (0, 0.0, 0);
+        for bar in &self.bars {
+            (beats, energy, bars) = (beats + bar.beats, energy + bar.energy, bars + 1);
+            if beats % 2 == 0 {
+                out.push((beats / 2, energy / bars as f32));
+                (beats, energy, bars) = (0, 0.0, 0);
+            }
+        }
+        out
     }
+}
+
+/// Whether `bars` have an even number of beats in all, so they can be danced half-time.
+fn even_beats(bars: &[BarSlot]) -> bool {
+    bars.iter().map(|b| b.beats).sum::<u32>() % 2 == 0
 }
 
 /// One section: its phrases (indices into [`Layout::phrases`]) and the earlier section of the
@@ -439,7 +470,7 @@ impl Layout {
                 let half_time = style == Style::Celtic
                     && bpm >= HALF_TIME_FROM_BPM
                     && energy < HALF_TIME_BELOW_ENERGY
-                    && bars.iter().all(|b| b.beats % 2 == 0);
+                    && even_beats(&bars);
                 PhraseSlot { first_bar: p.first_bar, bars, bpm: bpm as f32, half_time }
             })
             .collect();
@@ -453,7 +484,7 @@ impl Layout {
             if let Some(earlier) = repeats.map(|s| &section_slots[s].phrases).filter(|e| !e.is_empty()) {
                 for (k, &p) in phrases.iter().enumerate() {
                     let like = &slots[earlier[k % earlier.len()]];
-                    let half_time = like.half_time && slots[p].bars.iter().all(|b| b.beats % 2 == 0);
+                    let half_time = like.half_time && even_beats(&slots[p].bars);
                     slots[p].half_time = half_time;
                 }
             }
@@ -549,9 +580,9 @@ fn new_figure(phrase: &PhraseSlot, before: &[Piece], calm: bool, style: Style, d
     let mut figure: Figure = Vec::new();
     match style {
         Style::Celtic => {
-            for bar in &phrase.bars {
-                let energy = if calm { 0.0 } else { bar.energy };
-                fill_bar(&mut figure, before, phrase.figure_beats(bar), energy, phrase, dice);
+            for (beats, energy) in phrase.stretches() {
+                let energy = if calm { 0.0 } else { energy };
+                fill_bar(&mut figure, before, beats, energy, phrase, dice);
             }
         }
         Style::HipHop => fill_grooves(&mut figure, &phrase.bars, calm, dice),
@@ -559,7 +590,7 @@ fn new_figure(phrase: &PhraseSlot, before: &[Piece], calm: bool, style: Style, d
     figure
 }
 
-/// Appends cells for a bar of `beats` beats and `energy` of `phrase` to `figure` (which follows
+/// Appends cells for a stretch of `beats` beats and `energy` of `phrase` to `figure` (which follows
 /// the pieces `before`): only cells whose strikes stay on the grid at the phrase's pace (its
 /// tempo, half-time or not), and that make no move run on more than [`MAX_RUN`] times.
 fn fill_bar(figure: &mut Figure, before: &[Piece], beats: u32, energy: f32, phrase: &PhraseSlot, dice: &mut Noise) {
@@ -582,12 +613,15 @@ fn fill_bar(figure: &mut Figure, before: &[Piece], beats: u32, energy: f32, phra
                 && !runs_on(c)
         };
         let wanted = if unit(dice) < NEIGHBOUR_TIER { neighbour(tier, dice) } else { tier };
-        let mut choices: Vec<Piece> =
-            CELTIC.iter().filter(|c| c.tier() == wanted).filter(fits).map(Piece::Cell).collect();
+        let danced = Danced { triple: false, half_time };
+        let fitting: Vec<Piece> = CELTIC.iter().filter(fits).map(Piece::Cell).collect();
+        // A cell's tier is its speed at the song's pace; half-time it moves at half that, so
+        // there any fitting cell may be drawn, by its speed as danced.
+        let mut choices: Vec<Piece> = fitting.iter().copied().filter(|c| half_time || c.tier() == wanted).collect();
         if choices.is_empty() {
-            choices = CELTIC.iter().filter(fits).map(Piece::Cell).collect();
+            choices = fitting;
         }
-        let cell = weighted_pick(&choices, Style::Celtic, energy, (false, half_time), dice);
+        let cell = weighted_pick(&choices, Style::Celtic, energy, danced, dice);
         figure.push(cell);
         left -= cell.beats();
     }
@@ -638,7 +672,7 @@ fn fill_grooves(figure: &mut Figure, bars: &[BarSlot], calm: bool, dice: &mut No
         if choices.is_empty() {
             choices = HIPHOP.iter().filter(fits).map(piece).collect();
         }
-        figure.push(weighted_pick(&choices, Style::HipHop, energy, (triple, false), dice));
+        figure.push(weighted_pick(&choices, Style::HipHop, energy, Danced { triple, half_time: false }, dice));
     }
 }
 
@@ -655,20 +689,13 @@ fn target_speed(style: Style, energy: f32) -> f32 {
 }
 
 /// One of `choices`: the more likely the closer its speed is to the one a bar of `energy` calls
-/// for in `style` and the better its accents fall on the beats (its Beat Align Score as
-/// `(triple, half_time)` say it is danced, see [`Piece::beat_align`]; every piece keeps a chance,
-/// for variety).
-fn weighted_pick(
-    choices: &[Piece],
-    style: Style,
-    energy: f32,
-    (triple, half_time): (bool, bool),
-    dice: &mut Noise,
-) -> Piece {
+/// for in `style` and the better its accents fall on the beats (its speed and Beat Align Score
+/// as `danced`; every piece keeps a chance, for variety).
+fn weighted_pick(choices: &[Piece], style: Style, energy: f32, danced: Danced, dice: &mut Noise) -> Piece {
     let speed = target_speed(style, energy);
     let weight = |c: &Piece| {
-        let off = (c.speed().ln() - speed.ln()) / style.speed_tolerance();
-        (c.beat_align(triple, half_time) + BASE_WEIGHT) * (-off * off).exp()
+        let off = (c.speed(danced).ln() - speed.ln()) / style.speed_tolerance();
+        (c.beat_align(danced) + BASE_WEIGHT) * (-off * off).exp()
     };
     let total: f32 = choices.iter().map(weight).sum();
     let mut at = unit(dice) * total;

@@ -78,33 +78,41 @@ fn a_hiphop_troupe_maps_groove_scripts_that_dance_every_beat_in_any_metre() {
     }
 }
 
+/// `map` with bars of energy `quiet` in its first half and `loud` in its second.
+fn two_halves(mut map: BeatMap, quiet: f32, loud: f32) -> BeatMap {
+    let bars = map.bar_count();
+    map.structure.bars = (0..bars)
+        .map(|b| {
+            let energy = if b >= bars / 2 { loud } else { quiet };
+            BarInfo { start: map.seconds_at(map.bar_start(b)), energy, loudness_db: -40.0 + 30.0 * energy }
+        })
+        .collect();
+    map
+}
+
 #[test]
 fn a_fast_song_is_danced_half_time_where_it_is_quiet() {
-    // A minute in 4/4 (whole bars), its first half quiet and its second loud: at 160 BPM the
-    // quiet phrases are danced half-time, a move a beat, and the loud ones two moves a beat; at
-    // 120 BPM every phrase two moves a beat.
-    for bpm in [160.0, 120.0] {
-        let mut map = BeatMap::constant_tempo(bpm, 60.2, 0.5, 4);
+    // A minute (whole bars), its first half quiet and its second loud: at 160 BPM the quiet
+    // phrases are danced half-time, a move a beat, and the loud ones two moves a beat; at 120
+    // BPM every phrase two moves a beat. In 3/4 half-time takes two bars together (six beats of
+    // the song, three of the figure).
+    // Each half a whole number of phrases: 40 bars of 4/4 (20 at 120 BPM), 48 of 3/4.
+    for (bpm, per_bar, seconds) in [(160.0, 4, 60.2), (120.0, 4, 60.2), (160.0, 3, 54.2)] {
+        let map = two_halves(BeatMap::constant_tempo(bpm, seconds, 0.5, per_bar), 0.2, 0.8);
         let bars = map.bar_count();
-        map.structure.bars = (0..bars)
-            .map(|b| {
-                let loud = b >= bars / 2;
-                let start = map.seconds_at(map.bar_start(b));
-                BarInfo { start, energy: if loud { 0.8 } else { 0.2 }, loudness_db: if loud { -10.0 } else { -30.0 } }
-            })
-            .collect();
         let generated = generate(&map, "song", &options(Relation::Unison, 2, 4));
         let text = &generated.scripts[0].1;
         for line in text.lines().filter(|l| l.starts_with("START BAR ")) {
             let bar: u32 = line["START BAR ".len()..].split(' ').next().unwrap().parse().unwrap();
             let quiet = bar - 1 < bars / 2;
-            assert_eq!(line.ends_with(" HALFTIME"), bpm > 150.0 && quiet, "{bpm} BPM: {line}");
+            assert_eq!(line.ends_with(" HALFTIME"), bpm > 150.0 && quiet, "{bpm} BPM in {per_bar}: {line}");
         }
         let resolved = generated.resolve(&StyleRegistry::builtin());
         assert!(resolved.diagnostics.is_empty(), "{}", resolved.render_diagnostics());
         let characters = compile_troupe(&resolved.value, &map, &Compilers::builtin(), &Default::default(), 1);
         let timeline = &characters[0].timeline;
-        assert!(characters[0].warnings.is_empty() && idle_warnings(timeline, &map).is_empty(), "{bpm} BPM");
+        let idle = idle_warnings(timeline, &map);
+        assert!(characters[0].warnings.is_empty() && idle.is_empty(), "{bpm} BPM in {per_bar}: {idle:?}");
         // Main movements a beat, in each half.
         let half = map.seconds_at(map.bar_start(bars / 2));
         let per_beat = |quiet: bool| {
@@ -114,11 +122,36 @@ fn a_fast_song_is_danced_half_time_where_it_is_quiet() {
         let slow = bpm > 150.0;
         assert!(
             (per_beat(true) < 1.3) == slow && per_beat(false) > 1.6,
-            "{bpm} BPM: {} {}",
+            "{bpm} BPM in {per_bar}: {} {}",
             per_beat(true),
             per_beat(false)
         );
     }
+}
+
+#[test]
+fn half_time_phrases_move_as_fast_as_their_energy_calls_for() {
+    // At 160 BPM, phrases of energy 0.45 are danced half-time and phrases of 0.55 are not. A
+    // cell danced half-time moves at half its speed, so the quieter phrases take livelier cells:
+    // danced, they move a little slower than the louder ones (0.72 times as fast), not half as
+    // fast (drawn by the cells' speed at the song's pace: 0.43 times).
+    let map = two_halves(BeatMap::constant_tempo(160.0, 60.0, 0.5, 4), 0.45, 0.55);
+    let (mut quiet, mut loud) = (Vec::new(), Vec::new());
+    for seed in 1..=10 {
+        let generated = generate(&map, "song", &options(Relation::Unison, 1, seed));
+        for section in &generated.sections {
+            for (figure, &half_time) in section.figures.iter().zip(&section.half_time) {
+                // Each cell's speed at the song's pace, as the probe test measured it.
+                let at_pace = figure.iter().map(|p| p.speed(Danced::default()) * p.beats() as f32).sum::<f32>();
+                let speed = at_pace / figure_beats(figure) as f32 / if half_time { 2.0 } else { 1.0 };
+                if half_time { quiet.push(speed) } else { loud.push(speed) }
+            }
+        }
+    }
+    let mean = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+    let ratio = mean(&quiet) / mean(&loud);
+    assert!(!quiet.is_empty() && !loud.is_empty());
+    assert!((0.6..1.0).contains(&ratio), "half-time phrases move {ratio} times as fast as the others");
 }
 
 #[test]
