@@ -285,6 +285,7 @@ pub(crate) fn standing_start(keys: [FootKey; 2], front: Side, level: u8, facing:
         facing,
         lift_level: [None; 2],
         long_step_level: None,
+        crosses_out: Default::default(),
         stance_centre: None,
     };
     let tracks = Tracks {

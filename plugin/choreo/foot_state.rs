@@ -33,9 +33,48 @@ pub struct FootState {
     pub lift_level: [Option<u8>; 2],
     /// The level of the latest LongStep (SlideBehindStep reuses it).
     pub long_step_level: Option<u8>,
+    /// Each foot's Crosses out, `[left, right]`: a Cross back the other way takes the level
+    /// of the latest one (so out and back at two loudness levels end where they began).
+    pub crosses_out: [CrossesOut; 2],
     /// Where the Celtic position was centred before ClickHeelsIn lined the feet up side
     /// by side (ClickZigZag's RestoreFeet goes back there).
     pub stance_centre: Option<Vec3>,
+}
+
+/// How many Crosses out a foot remembers; a Cross back beyond them uses its own level.
+const CROSS_MEMORY: usize = 16;
+
+/// The Crosses a foot has stepped out one way and not yet back: the way and each one's
+/// dynamics level, the latest last.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CrossesOut {
+    /// The way they went, a unit vector on the floor (zero when there are none).
+    towards: Vec3,
+    levels: [u8; CROSS_MEMORY],
+    count: u8,
+}
+
+impl CrossesOut {
+    /// The level a Cross `towards` (a unit vector) at `level` steps with: a Cross back takes
+    /// the latest Cross out's level; any other is remembered as a Cross out.
+    pub fn step(&mut self, towards: Vec3, level: u8) -> u8 {
+        if self.count > 0 && self.towards.dot(towards) < 0.0 {
+            self.count -= 1;
+            return self.levels[usize::from(self.count)];
+        }
+        if usize::from(self.count) == CROSS_MEMORY {
+            self.levels.copy_within(1.., 0);
+            self.count -= 1;
+        }
+        self.towards = towards;
+        self.levels[usize::from(self.count)] = level;
+        self.count += 1;
+        level
+    }
+
+    fn mirrored(&self) -> Self {
+        Self { towards: Vec3::new(-self.towards.x, self.towards.y, self.towards.z), ..*self }
+    }
 }
 
 impl FootState {
@@ -67,6 +106,7 @@ impl FootState {
             airborne: [self.airborne[1], self.airborne[0]],
             facing: -self.facing,
             lift_level: [self.lift_level[1], self.lift_level[0]],
+            crosses_out: [self.crosses_out[1].mirrored(), self.crosses_out[0].mirrored()],
             stance_centre: self.stance_centre.map(flip),
             ..*self
         }

@@ -14,7 +14,7 @@ mod troupe;
 mod tests;
 
 pub use compile::{CompileSettings, Warning, compile, idle_warnings};
-pub use foot_state::{FootState, PlantedFoot};
+pub use foot_state::{CrossesOut, FootState, PlantedFoot};
 pub use groove::{GrooveSettings, GrooveTimeline, compile_groove};
 pub use primitives::{LegRule, MoveContext, PrimitiveMotion, PrimitiveRegistry, Tracks};
 pub use timeline::{SampleCursor, TimedMove, Timeline};

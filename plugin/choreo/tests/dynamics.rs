@@ -70,6 +70,35 @@ fn drop_leg_and_slide_behind_step_reuse_their_partner_s_level() {
 }
 
 #[test]
+fn a_sidestep_back_takes_the_level_of_the_sidestep_out() {
+    // Out at level 2 (the first second), the front foot changes, back where the level is 5:
+    // each foot's Cross back takes its Cross out's level, so the dancer ends where it began
+    // instead of creeping to one side. The same out loud and back soft.
+    let dance = plan("START 1\nSIDESTEP; STEPFORWARD; WAIT; SIDESTEP; STEPBACK;\n");
+    for (out, back) in [(2, 5), (5, 2)] {
+        let (timeline, warnings) = compile_celtic(&dance, &changing_level(out, back));
+        assert!(warnings.is_empty(), "{warnings:#?}");
+        let crosses: Vec<u8> = timeline.moves.iter().filter(|m| m.name == "CROSS").map(|m| m.level).collect();
+        assert_eq!(crosses, [out; 4], "the steps back are the steps out's length");
+        let starts: Vec<f64> = timeline.moves.iter().filter(|m| m.name == "CROSS").map(|m| m.start).collect();
+        assert!(starts[2] >= 1.0, "the level changed before the steps back: {starts:?}");
+        let (first, last) = (timeline.sample(0.0), timeline.sample(timeline.end() + 0.5));
+        for (a, b) in
+            [(first.left_leg.position, last.left_leg.position), (first.right_leg.position, last.right_leg.position)]
+        {
+            assert!((a - b).length() < 1e-4, "{out} → {back}: a foot ended {} m from where it began", (a - b).length());
+        }
+    }
+    // Four out and four back: the steps back take the levels of the steps out, latest first.
+    let (timeline, _) = compile_celtic(&plan("START 1\nSIDESTEP 2; STEPFORWARD; SIDESTEP 2;\n"), &changing_level(1, 4));
+    let crosses: Vec<u8> = timeline.moves.iter().filter(|m| m.name == "CROSS").map(|m| m.level).collect();
+    assert_eq!(crosses, [1, 1, 1, 1, 1, 1, 1, 1]);
+    let (timeline, _) = compile_celtic(&plan("START 1\nSIDESTEP 3; STEPFORWARD; SIDESTEP 3;\n"), &changing_level(1, 4));
+    let crosses: Vec<u8> = timeline.moves.iter().filter(|m| m.name == "CROSS").map(|m| m.level).collect();
+    assert_eq!(crosses, [1, 1, 1, 1, 4, 4, 4, 4, 1, 1, 1, 1], "out 1, 1, 4; back 4, 1, 1");
+}
+
+#[test]
 fn dynamics_off_uses_the_constant_level_and_on_follows_the_music() {
     let beats = changing_level(1, 5);
     let dance = plan("START 1\nHOP 8;\n");

@@ -16,10 +16,14 @@ const LONG_STEP_LIFT: f32 = 0.06;
 
 /// Cross (thesis fig. 5.7): the leg steps towards the front foot's side by
 /// `CROSS_PER_LEVEL × level`; x follows a quarter sine (c = π/2T), y a half sine. The
-/// torso goes half as far because it stays between the feet.
+/// torso goes half as far because it stays between the feet. A Cross back the way the foot's
+/// earlier Crosses went takes the level of the latest of them, as DropLeg takes its LiftLeg's:
+/// with dynamics on, a step out at one level and back at another would leave the dancer a
+/// little further over each time.
 pub fn cross(ctx: &mut MoveContext<'_>) -> Result<(), String> {
     let side = ctx.leg()?;
     let towards = ctx.left() * ctx.state.front.sign();
+    ctx.level = ctx.state.crosses_out[side.index()].step(towards, ctx.level);
     let base = ctx.foot_settled(side).base + towards * (CROSS_PER_LEVEL * f32::from(ctx.level) * ctx.dims.leg);
     let to = planted_at(ctx, side, base);
     ctx.move_foot(side, to, Progress::SINE_RISE, CROSS_LIFT * ctx.dims.leg);
