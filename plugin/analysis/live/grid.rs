@@ -41,8 +41,17 @@ impl WindowGrid {
 
     /// Tracks `onset`, whose last value is frame `newest`, at `period` frames. `reference` is
     /// the frame of the last announced beat. Returns the share of a period the beats moved by
-    /// when the window's phase differs from it and was taken.
-    pub fn update(&mut self, onset: &[f32], newest: u64, period: f64, reference: Option<f64>) -> Option<f64> {
+    /// when the window's phase differs from it and was taken. Where `fresh` (the tempo has
+    /// just changed) the window's phase is taken wherever it falls: the old beats say nothing
+    /// about where the new tempo's fall.
+    pub fn update(
+        &mut self,
+        onset: &[f32],
+        newest: u64,
+        period: f64,
+        reference: Option<f64>,
+        fresh: bool,
+    ) -> Option<f64> {
         if onset.len() < 2 {
             return None;
         }
@@ -59,7 +68,7 @@ impl WindowGrid {
             self.grid = Some((beat, period));
             return None;
         }
-        if difference.abs() < OFF_BEAT_ZONE {
+        if difference.abs() < OFF_BEAT_ZONE || fresh {
             self.grid = Some((beat, period));
             return Some(difference);
         }
@@ -125,7 +134,7 @@ mod tests {
     fn the_next_beat_falls_on_the_pulse_train() {
         let mut grid = WindowGrid::new(800.0, 0.1);
         // Pulses at frames 10, 60, …, 760 of 800 (newest frame 799).
-        grid.update(&pulses(50, 10, 800), 799, 50.0, None);
+        grid.update(&pulses(50, 10, 800), 799, 50.0, None, false);
         let (next, period) = grid.next_at_or_after(800.0).unwrap();
         assert!((next - 810.0).abs() < 1.5, "{next}");
         assert_eq!(period, 50.0);
@@ -136,17 +145,23 @@ mod tests {
         let mut grid = WindowGrid::new(800.0, 0.1);
         // The last announced beat at frame 760 (phase 10); the window's pulses at phase 35, half
         // a period on: the announced phase is kept.
-        assert_eq!(grid.update(&pulses(50, 35, 800), 799, 50.0, Some(760.0)), None);
+        assert_eq!(grid.update(&pulses(50, 35, 800), 799, 50.0, Some(760.0), false), None);
         let (next, _) = grid.next_at_or_after(800.0).unwrap();
         assert!((next - 810.0).abs() < 1e-9, "{next}");
         // A quarter of a period on (a tempo change, a drift): the window's phase is taken.
-        let moved = grid.update(&pulses(50, 22, 800), 799, 50.0, Some(760.0)).unwrap();
+        let moved = grid.update(&pulses(50, 22, 800), 799, 50.0, Some(760.0), false).unwrap();
         assert!((moved - 0.24).abs() < 0.03, "{moved}");
         let (next, _) = grid.next_at_or_after(800.0).unwrap();
         assert!((next - 822.0).abs() < 1.5, "{next}");
+        // Just after a tempo change the window's phase is taken even half a period away.
+        let mut changed = WindowGrid::new(800.0, 0.1);
+        let moved = changed.update(&pulses(50, 35, 800), 799, 50.0, Some(760.0), true).unwrap();
+        assert!((moved.abs() - 0.5).abs() < 0.03, "{moved}");
+        let (next, _) = changed.next_at_or_after(800.0).unwrap();
+        assert!((next - 835.0).abs() < 1.5, "{next}");
         // Once the phase check has moved the beats by half a period, every window is read so.
         grid.move_by(0.5);
-        assert_eq!(grid.update(&pulses(50, 22, 800), 799, 50.0, Some(847.0)), None);
+        assert_eq!(grid.update(&pulses(50, 22, 800), 799, 50.0, Some(847.0), false), None);
         let (next, _) = grid.next_at_or_after(800.0).unwrap();
         assert!((next - 847.0).abs() < 1.5, "{next}");
     }

@@ -406,7 +406,8 @@ impl LiveTracker {
             let recent = self.tempo.recent();
             let heard = (self.heard as usize).min(self.window_frames).min(recent.len());
             let reference = self.anchor.map(|a| a.frame);
-            if let Some(moved) = self.grid.update(&recent[recent.len() - heard..], n, period, reference) {
+            let fresh = self.tempo.changed();
+            if let Some(moved) = self.grid.update(&recent[recent.len() - heard..], n, period, reference, fresh) {
                 self.phase.moved(moved);
             }
         }
