@@ -19,6 +19,7 @@ pub mod grooves;
 mod tests;
 
 use std::fmt::Write as _;
+use std::sync::OnceLock;
 
 use serde::{Deserialize, Serialize};
 
@@ -601,10 +602,7 @@ fn fill_bar(figure: &mut Figure, before: &[Piece], beats: u32, energy: f32, phra
     while left > 0 {
         let previous = figure.last().copied();
         let tail = last_moves(before.iter().chain(figure.iter()), MAX_RUN);
-        let runs_on = |c: &Cell| {
-            let moves: Vec<&str> = tail.iter().copied().chain(written_moves(c.text)).collect();
-            moves.chunk_by(|a, b| a == b).any(|run| run.len() > MAX_RUN)
-        };
+        let runs_on = |c: &Cell| runs_longer_than(tail.iter().chain(cell_moves(c)), MAX_RUN);
         let fits = |c: &&Cell| {
             c.beats <= left
                 && previous.is_none_or(|p| p.text() != c.text)
@@ -641,12 +639,36 @@ fn written_moves(text: &str) -> impl Iterator<Item = &str> {
     })
 }
 
-/// The last `n` written moves of `pieces` (fewer where they have fewer), in order.
+/// The written moves of a Celtic cell, read once for all cells: the run check reads them for
+/// every candidate at every draw (reading the text each time was most of the generator's time).
+fn cell_moves(cell: &Cell) -> &'static [&'static str] {
+    static MOVES: OnceLock<Vec<Vec<&'static str>>> = OnceLock::new();
+    let moves = MOVES.get_or_init(|| CELTIC.iter().map(|c| written_moves(c.text).collect()).collect());
+    CELTIC.iter().position(|c| c.text == cell.text).map_or(&[], |i| &moves[i])
+}
+
+/// Whether `moves` has a run of one move longer than `max`.
+fn runs_longer_than<'a>(moves: impl Iterator<Item = &'a &'static str>, max: usize) -> bool {
+    let mut run: Option<(&str, usize)> = None;
+    for &m in moves {
+        let length = match run {
+            Some((last, length)) if last == m => length + 1,
+            _ => 1,
+        };
+        if length > max {
+            return true;
+        }
+        run = Some((m, length));
+    }
+    false
+}
+
+/// The last `n` written moves of the Celtic cells `pieces` (fewer where they have fewer), in order.
 fn last_moves<'a>(pieces: impl DoubleEndedIterator<Item = &'a Piece>, n: usize) -> Vec<&'static str> {
     let mut last: Vec<&'static str> = Vec::with_capacity(n + 8);
     for piece in pieces.rev() {
-        let moves: Vec<&'static str> = written_moves(piece.text()).collect();
-        last.extend(moves.into_iter().rev());
+        let Piece::Cell(cell) = piece else { break };
+        last.extend(cell_moves(cell).iter().rev());
         if last.len() >= n {
             break;
         }
