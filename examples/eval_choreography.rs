@@ -195,9 +195,11 @@ fn known_sections(song: &std::path::Path) -> Option<Vec<f64>> {
 }
 
 /// Of the beats in sections that repeat an earlier label, the share danced with the same
-/// pieces (cells or grooves) as the first section of that label danced at the same place (`None` when no section
-/// repeats). Compared cell by cell from each phrase's start, so a repeat refitted to a phrase of
-/// another length counts for the part it shares.
+/// pieces (cells or grooves) as the first section of that label danced at the same place (`None`
+/// when no section repeats): a piece counts where the first section's phrase has the same piece
+/// starting on the same beat of the phrase, so a repeat refitted to a phrase of another length
+/// counts for the part it shares, and one piece drawn anew does not stop the pieces after it
+/// from counting.
 fn repeated_figures(generated: &GeneratedTroupe) -> Option<f64> {
     let (mut same, mut total) = (0u32, 0u32);
     for (k, section) in generated.sections.iter().enumerate() {
@@ -207,15 +209,23 @@ fn repeated_figures(generated: &GeneratedTroupe) -> Option<f64> {
         for (p, figure) in section.figures.iter().enumerate() {
             let Some(original) = first.figures.get(p % first.figures.len().max(1)) else { continue };
             total += figure.iter().map(Piece::beats).sum::<u32>();
-            same += figure
-                .iter()
-                .zip(original)
-                .take_while(|(a, b)| a.text() == b.text())
-                .map(|(c, _)| c.beats())
+            let first_pieces = starts(original);
+            same += starts(figure)
+                .filter(|&(start, piece)| first_pieces.clone().any(|(at, p)| at == start && p.text() == piece.text()))
+                .map(|(_, piece)| piece.beats())
                 .sum::<u32>();
         }
     }
     (total > 0).then(|| f64::from(same) / f64::from(total))
+}
+
+/// Each piece of `figure` with the beat it starts on, counted from the phrase's start.
+fn starts(figure: &[Piece]) -> impl Iterator<Item = (u32, &Piece)> + Clone {
+    figure.iter().scan(0, |beat, piece| {
+        let start = *beat;
+        *beat += piece.beats();
+        Some((start, piece))
+    })
 }
 
 /// Ten seeds give ten different scripts, and the same seed the same bytes again.

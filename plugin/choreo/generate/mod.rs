@@ -39,6 +39,13 @@ const NEIGHBOUR_TIER: f32 = 0.1;
 /// How many bars a hip-hop groove is danced for before the next one (one: the grooves follow
 /// each bar's energy, which lifted the energy ρ from 0.68 to 0.77 on the development songs).
 const GROOVE_BARS: usize = 1;
+/// At most this share of a repeated hip-hop section's bars are drawn anew for their own energy
+/// (one in eight: over 88 songs the energy ρ of E3M9, whose repeats come back much louder, rose
+/// from 0.59 to 0.73, and the beats danced as the first occurrence fell from 93 % to 88 %; one
+/// in five took them to 85 % and put one more song under 80 %).
+const REDRAWN_SHARE: f32 = 0.125;
+/// … and only bars whose energy differs from the bar they repeat by at least this (0..=1).
+const REDRAW_ENERGY: f32 = 0.3;
 /// No written move more than this many times in a row, from phrase to phrase too (`HOP 2;` after
 /// a cell that ends with a hop would make three).
 const MAX_RUN: usize = 4;
@@ -511,8 +518,52 @@ fn figures(layout: &Layout, style: Style, seed: u64) -> Vec<Figure> {
                 None => new_figure(phrase, before, false, style, &mut dice),
             };
         }
+        if style == Style::HipHop {
+            redraw_changed_bars(&mut out, layout, section, &mut dice);
+        }
     }
     out
+}
+
+/// In a repeated hip-hop section, the grooves of the bars whose energy moved furthest from the
+/// bar they repeat (at least [`REDRAW_ENERGY`]; a chorus that comes back much louder) drawn anew
+/// for their own energy: at most [`REDRAWN_SHARE`] of the section's bars, so the repeat still
+/// dances the first figure in the rest. No groove follows itself.
+fn redraw_changed_bars(out: &mut [Figure], layout: &Layout, section: &SectionSlot, dice: &mut Noise) {
+    let Some(earlier) = section.repeats.map(|s| &layout.sections[s].phrases).filter(|e| !e.is_empty()) else {
+        return;
+    };
+    let mut changed: Vec<(f32, usize, usize)> = Vec::new();
+    let mut bars = 0;
+    for (k, &p) in section.phrases.iter().enumerate() {
+        let (now, then) = (&layout.phrases[p], &layout.phrases[earlier[k % earlier.len()]]);
+        bars += now.bars.len();
+        for (b, (bar, was)) in now.bars.iter().zip(&then.bars).enumerate() {
+            let moved = (bar.energy - was.energy).abs();
+            if moved >= REDRAW_ENERGY {
+                changed.push((moved, p, b));
+            }
+        }
+    }
+    changed.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    changed.truncate((REDRAWN_SHARE * bars as f32) as usize);
+    for (_, p, b) in changed {
+        // Each copied groove covers one bar (GROOVE_BARS), so piece `b` is bar `b`'s.
+        if !matches!(out[p].get(b), Some(Piece::Groove { bars: 1, .. })) {
+            continue;
+        }
+        let before = match b.checked_sub(1) {
+            Some(a) => Some(out[p][a]),
+            None => p.checked_sub(1).and_then(|q| out[q].last().copied()),
+        };
+        let next = out[p].get(b + 1).or_else(|| out.get(p + 1).and_then(|f| f.first())).map(Piece::text);
+        let mut drawn: Figure = Vec::new();
+        fill_grooves(&mut drawn, before, &layout.phrases[p].bars[b..=b], false, dice);
+        let piece = drawn[0];
+        if Some(piece.text()) != next {
+            out[p][b] = piece;
+        }
+    }
 }
 
 /// An earlier phrase's figure for `phrase`: all of it when the lengths agree; else as much of it
@@ -546,7 +597,7 @@ fn refit(earlier: &Figure, phrase: &PhraseSlot, style: Style, dice: &mut Noise) 
                 figure.push(groove_piece(groove, taken));
                 bar += taken.len();
             }
-            fill_grooves(&mut figure, &phrase.bars[bar..], false, dice);
+            fill_grooves(&mut figure, None, &phrase.bars[bar..], false, dice);
         }
     }
     figure
@@ -586,7 +637,7 @@ fn new_figure(phrase: &PhraseSlot, before: &[Piece], calm: bool, style: Style, d
                 fill_bar(&mut figure, before, beats, energy, phrase, dice);
             }
         }
-        Style::HipHop => fill_grooves(&mut figure, &phrase.bars, calm, dice),
+        Style::HipHop => fill_grooves(&mut figure, before.last().copied(), &phrase.bars, calm, dice),
     }
     figure
 }
@@ -678,13 +729,14 @@ fn last_moves<'a>(pieces: impl DoubleEndedIterator<Item = &'a Piece>, n: usize) 
     last
 }
 
-/// Appends a groove for every [`GROOVE_BARS`] of `bars` to `figure`, each for the mean energy
-/// of its bars (`calm`: the least), judged by how its accents fall in those bars' metre.
-fn fill_grooves(figure: &mut Figure, bars: &[BarSlot], calm: bool, dice: &mut Noise) {
+/// Appends a groove for every [`GROOVE_BARS`] of `bars` to `figure` (which follows the piece
+/// `before`), each for the mean energy of its bars (`calm`: the least), judged by how its
+/// accents fall in those bars' metre.
+fn fill_grooves(figure: &mut Figure, before: Option<Piece>, bars: &[BarSlot], calm: bool, dice: &mut Noise) {
     for chunk in bars.chunks(GROOVE_BARS) {
         let energy = if calm { 0.0 } else { chunk.iter().map(|b| b.energy).sum::<f32>() / chunk.len() as f32 };
         let tier = tier_for(energy);
-        let previous = figure.last().copied();
+        let previous = figure.last().copied().or(before);
         // Where weak beats follow each other, two moves take turns on them, so no move runs on.
         let triple = chunk.iter().any(|b| b.weak_in_a_row);
         let fits = |g: &&Groove| previous.is_none_or(|p| p.text() != g.text) && (!triple || g.weak_moves() > 1);

@@ -1,3 +1,5 @@
+use std::collections::BTreeSet;
+
 use super::*;
 use crate::analysis::structure::BarInfo;
 use crate::choreo::{Compilers, compile_troupe, idle_warnings};
@@ -168,4 +170,53 @@ fn no_move_is_danced_more_than_four_times_in_a_row() {
         let longest = characters[0].timeline.longest_run();
         assert!(longest <= MAX_RUN, "seed {seed}: {longest} in a row\n{}", generated.scripts[0].1);
     }
+}
+
+#[test]
+fn a_hiphop_repeat_that_comes_back_much_louder_redraws_at_most_one_bar_in_eight() {
+    // Two sections of 16 bars, both A. The first is soft throughout; the repeat is a little
+    // louder, with bars 20 and 28 far louder (moved 0.7) and bar 24 less so (0.4): at most two
+    // of its 16 bars are drawn anew, the two that moved most.
+    let mut map = BeatMap::constant_tempo(120.0, 64.2, 0.5, 4);
+    assert_eq!(map.bar_count(), 32);
+    map.structure.sections = vec![
+        Section { first_bar: 0, bars: 16, label: "A".into() },
+        Section { first_bar: 16, bars: 16, label: "A".into() },
+    ];
+    map.structure.bars = (0..32)
+        .map(|b| {
+            let energy = match b {
+                0..16 => 0.2,
+                20 | 28 => 0.9,
+                24 => 0.6,
+                _ => 0.3,
+            };
+            BarInfo { start: map.seconds_at(map.bar_start(b)), energy, loudness_db: -40.0 + 30.0 * energy }
+        })
+        .collect();
+    let mut redrawn = BTreeSet::new();
+    for seed in 1..=10 {
+        let options = GenerateOptions { style: Style::HipHop, ..options(Relation::Unison, 1, seed) };
+        let generated = generate(&map, "song", &options);
+        let (first, repeat) = (&generated.sections[0], &generated.sections[1]);
+        assert!(repeat.repeat);
+        let bars = |figures: &[Vec<Piece>]| figures.concat();
+        let (was, now) = (bars(&first.figures), bars(&repeat.figures));
+        assert_eq!(was.len(), 16, "a groove a bar");
+        for (b, (a, c)) in was.iter().zip(&now).enumerate() {
+            if a != c {
+                redrawn.insert(16 + b);
+            }
+        }
+        // Within each section, from phrase to phrase too (the repeat's first groove is the first
+        // section's first, which may be its last as well).
+        for (section, grooves) in [(0, &was), (16, &now)] {
+            let twice: Vec<usize> = (1..grooves.len())
+                .filter(|&k| grooves[k - 1].text() == grooves[k].text())
+                .map(|k| section + k)
+                .collect();
+            assert!(twice.is_empty(), "seed {seed}: a groove follows itself at bars {twice:?}");
+        }
+    }
+    assert_eq!(redrawn.into_iter().collect::<Vec<_>>(), [20, 28], "only the bars that moved most");
 }
