@@ -440,6 +440,13 @@ struct SectionSlot {
 }
 
 impl Layout {
+    /// The phrase the `k`th phrase of `section` repeats: the same place in the earlier section
+    /// of its label (cycling where that one is shorter); `None` for a new label.
+    fn repeated_phrase(&self, section: &SectionSlot, k: usize) -> Option<usize> {
+        let earlier = &self.sections[section.repeats?].phrases;
+        (!earlier.is_empty()).then(|| earlier[k % earlier.len()])
+    }
+
     fn of(map: &BeatMap, style: Style) -> Self {
         let structure = &map.structure;
         let bar_count = map.bar_count();
@@ -511,10 +518,9 @@ fn figures(layout: &Layout, style: Style, seed: u64) -> Vec<Figure> {
     for section in &layout.sections {
         for (k, &p) in section.phrases.iter().enumerate() {
             let phrase = &layout.phrases[p];
-            let earlier = section.repeats.map(|s| &layout.sections[s].phrases).filter(|e| !e.is_empty());
             let before = p.checked_sub(1).map_or(&[][..], |q| &out[q][..]);
-            out[p] = match earlier {
-                Some(earlier) => refit(&out[earlier[k % earlier.len()]], phrase, style, &mut dice),
+            out[p] = match layout.repeated_phrase(section, k) {
+                Some(earlier) => refit(&out[earlier], phrase, style, &mut dice),
                 None => new_figure(phrase, before, false, style, &mut dice),
             };
         }
@@ -530,13 +536,11 @@ fn figures(layout: &Layout, style: Style, seed: u64) -> Vec<Figure> {
 /// for their own energy: at most [`REDRAWN_SHARE`] of the section's bars, so the repeat still
 /// dances the first figure in the rest. No groove follows itself.
 fn redraw_changed_bars(out: &mut [Figure], layout: &Layout, section: &SectionSlot, dice: &mut Noise) {
-    let Some(earlier) = section.repeats.map(|s| &layout.sections[s].phrases).filter(|e| !e.is_empty()) else {
-        return;
-    };
     let mut changed: Vec<(f32, usize, usize)> = Vec::new();
     let mut bars = 0;
     for (k, &p) in section.phrases.iter().enumerate() {
-        let (now, then) = (&layout.phrases[p], &layout.phrases[earlier[k % earlier.len()]]);
+        let Some(earlier) = layout.repeated_phrase(section, k) else { return };
+        let (now, then) = (&layout.phrases[p], &layout.phrases[earlier]);
         bars += now.bars.len();
         for (b, (bar, was)) in now.bars.iter().zip(&then.bars).enumerate() {
             let moved = (bar.energy - was.energy).abs();
@@ -548,20 +552,27 @@ fn redraw_changed_bars(out: &mut [Figure], layout: &Layout, section: &SectionSlo
     changed.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
     changed.truncate((REDRAWN_SHARE * bars as f32) as usize);
     for (_, p, b) in changed {
-        // Each copied groove covers one bar (GROOVE_BARS), so piece `b` is bar `b`'s.
-        if !matches!(out[p].get(b), Some(Piece::Groove { bars: 1, .. })) {
+        // The groove that starts on bar `b` and covers only it (a longer one is left whole).
+        let starts = out[p].iter().scan(0, |bar, piece| {
+            let first = *bar;
+            *bar += if let Piece::Groove { bars, .. } = piece { *bars as usize } else { 1 };
+            Some(first)
+        });
+        let Some(i) =
+            starts.zip(&out[p]).position(|(first, piece)| first == b && matches!(piece, Piece::Groove { bars: 1, .. }))
+        else {
             continue;
-        }
-        let before = match b.checked_sub(1) {
+        };
+        let before = match i.checked_sub(1) {
             Some(a) => Some(out[p][a]),
             None => p.checked_sub(1).and_then(|q| out[q].last().copied()),
         };
-        let next = out[p].get(b + 1).or_else(|| out.get(p + 1).and_then(|f| f.first())).map(Piece::text);
+        let next = out[p].get(i + 1).or_else(|| out.get(p + 1).and_then(|f| f.first())).map(Piece::text);
         let mut drawn: Figure = Vec::new();
         fill_grooves(&mut drawn, before, &layout.phrases[p].bars[b..=b], false, dice);
         let piece = drawn[0];
         if Some(piece.text()) != next {
-            out[p][b] = piece;
+            out[p][i] = piece;
         }
     }
 }
