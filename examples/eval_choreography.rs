@@ -197,9 +197,9 @@ fn known_sections(song: &std::path::Path) -> Option<Vec<f64>> {
 /// Of the beats in sections that repeat an earlier label, the share danced with the same
 /// pieces (cells or grooves) as the first section of that label danced at the same place (`None`
 /// when no section repeats): a piece counts where the first section's phrase has the same piece
-/// starting on the same beat of the phrase, so a repeat refitted to a phrase of another length
-/// counts for the part it shares, and one piece drawn anew does not stop the pieces after it
-/// from counting.
+/// starting on the same beat (a groove: the same bar) of the phrase, so a repeat refitted to a
+/// phrase of another length counts for the part it shares, and one piece drawn anew does not
+/// stop the pieces after it from counting.
 fn repeated_figures(generated: &GeneratedTroupe) -> Option<f64> {
     let (mut same, mut total) = (0u32, 0u32);
     for (k, section) in generated.sections.iter().enumerate() {
@@ -219,11 +219,17 @@ fn repeated_figures(generated: &GeneratedTroupe) -> Option<f64> {
     (total > 0).then(|| f64::from(same) / f64::from(total))
 }
 
-/// Each piece of `figure` with the beat it starts on, counted from the phrase's start.
+/// Each piece of `figure` with where it starts, counted from the phrase's start: a cell by its
+/// beat, a groove by its bar (a phrase's first bar may be a pick-up of fewer beats than the bar
+/// that repeats it).
 fn starts(figure: &[Piece]) -> impl Iterator<Item = (u32, &Piece)> + Clone {
-    figure.iter().scan(0, |beat, piece| {
-        let start = *beat;
+    figure.iter().scan((0, 0), |(beat, bar), piece| {
+        let start = match piece {
+            Piece::Cell(_) => *beat,
+            Piece::Groove { .. } => *bar,
+        };
         *beat += piece.beats();
+        *bar += if let Piece::Groove { bars, .. } = piece { *bars } else { 0 };
         Some((start, piece))
     })
 }

@@ -533,15 +533,17 @@ fn figures(layout: &Layout, style: Style, seed: u64) -> Vec<Figure> {
 
 /// In a repeated hip-hop section, the grooves of the bars whose energy moved furthest from the
 /// bar they repeat (at least [`REDRAW_ENERGY`]; a chorus that comes back much louder) drawn anew
-/// for their own energy: at most [`REDRAWN_SHARE`] of the section's bars, so the repeat still
-/// dances the first figure in the rest. No groove follows itself.
+/// for their own energy, so that at most [`REDRAWN_SHARE`] of the section's bars differ from
+/// the first figure, counting the bars a longer phrase adds to the one it repeats. No groove
+/// follows itself.
 fn redraw_changed_bars(out: &mut [Figure], layout: &Layout, section: &SectionSlot, dice: &mut Noise) {
     let mut changed: Vec<(f32, usize, usize)> = Vec::new();
-    let mut bars = 0;
+    let (mut bars, mut added) = (0, 0);
     for (k, &p) in section.phrases.iter().enumerate() {
         let Some(earlier) = layout.repeated_phrase(section, k) else { return };
         let (now, then) = (&layout.phrases[p], &layout.phrases[earlier]);
         bars += now.bars.len();
+        added += now.bars.len().saturating_sub(then.bars.len());
         for (b, (bar, was)) in now.bars.iter().zip(&then.bars).enumerate() {
             let moved = (bar.energy - was.energy).abs();
             if moved >= REDRAW_ENERGY {
@@ -550,7 +552,7 @@ fn redraw_changed_bars(out: &mut [Figure], layout: &Layout, section: &SectionSlo
         }
     }
     changed.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-    changed.truncate((REDRAWN_SHARE * bars as f32) as usize);
+    changed.truncate(((REDRAWN_SHARE * bars as f32) as usize).saturating_sub(added));
     for (_, p, b) in changed {
         // The groove that starts on bar `b` and covers only it (a longer one is left whole).
         let starts = out[p].iter().scan(0, |bar, piece| {
