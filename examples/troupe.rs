@@ -10,6 +10,7 @@
 //! cargo run --release --example choreograph -- assets/music/medley.wav --style hiphop --out assets/generated
 //! cargo run --release --example troupe -- --troupe generated/medley.troupe --song music/medley.wav
 //! ```
+//! A troupe given with `--troupe` dances one dancer per character, in rows of four.
 //! Without a display it renders windowless and writes PNG frames (default
 //! `out/troupe/`, song seconds 10 to 14). With no GPU driver it says how to get
 //! one (Mesa's software Vulkan works). Built without the `render` feature it
@@ -26,14 +27,14 @@ const EXAMPLE: Example = Example { name: "troupe", from: 10.0, to: 14.0, timebas
 
 fn main() -> AppExit {
     support::main(EXAMPLE, |app| {
-        app.add_systems(Startup, setup);
+        app.add_systems(Startup, setup).add_systems(Update, spawn_characters);
         #[cfg(feature = "render")]
         app.add_systems(Startup, stage);
     })
 }
 
-/// The troupe: which character of the master script (`troupes/reel.troupe`) each group
-/// dances, and its colour.
+/// The bundled troupe: which character of the master script (`troupes/reel.troupe`) each
+/// group dances, and its colour (another troupe's characters take the colours in turn).
 const GROUPS: [(u32, [f32; 3]); 4] =
     [(1, [0.75, 0.2, 0.2]), (2, [0.2, 0.45, 0.8]), (3, [0.25, 0.65, 0.3]), (4, [0.85, 0.65, 0.15])];
 
@@ -41,19 +42,53 @@ fn setup(mut commands: Commands, assets: Res<AssetServer>, options: Res<support:
     // Beats come from music/reel.beats.ron (or reel.beats) beside the song when there is one,
     // else the plugin analyses the song in the background.
     commands.spawn(SongPlayer::new(assets.load(options.song.clone().unwrap_or_else(|| "music/reel.wav".into()))));
-    let troupe: Handle<Troupe> = assets.load(options.troupe.clone().unwrap_or_else(|| "troupes/reel.troupe".into()));
-    // Four rows of four, one group per row, facing the camera (+Z).
-    for (row, (character, rgb)) in GROUPS.into_iter().enumerate() {
-        for column in 0..4 {
-            let x = (column as f32 - 1.5) * 1.6;
-            let z = (1.5 - row as f32) * 2.0;
-            commands.spawn((
-                Dancer::character(troupe.clone(), character),
-                support::look(rgb),
-                Transform::from_xyz(x, 0.0, z),
-            ));
+    let Some(path) = options.troupe.clone() else {
+        // The bundled troupe: four rows of four, one group per row, facing the camera (+Z).
+        let troupe: Handle<Troupe> = assets.load("troupes/reel.troupe");
+        for (row, (character, rgb)) in GROUPS.into_iter().enumerate() {
+            for column in 0..4 {
+                commands.spawn((
+                    Dancer::character(troupe.clone(), character),
+                    support::look(rgb),
+                    Transform::from_translation(place(row * 4 + column, 16)),
+                ));
+            }
         }
+        return;
+    };
+    // Another troupe (one the generator wrote): a dancer per character, once it has loaded.
+    commands.insert_resource(TroupeToSpawn(assets.load(path)));
+}
+
+/// A troupe given with `--troupe`, whose characters are not spawned yet.
+#[derive(Resource)]
+struct TroupeToSpawn(Handle<Troupe>);
+
+/// Spawns one dancer per character of the `--troupe` troupe, in the troupe's order, once the
+/// script has loaded.
+fn spawn_characters(mut commands: Commands, pending: Option<Res<TroupeToSpawn>>, troupes: Res<Assets<Troupe>>) {
+    let Some(pending) = pending else { return };
+    let Some(troupe) = troupes.get(&pending.0) else { return };
+    let count = troupe.plan.characters.len();
+    for (k, character) in troupe.plan.characters.iter().enumerate() {
+        commands.spawn((
+            Dancer::character(pending.0.clone(), character.id),
+            support::look(GROUPS[k % GROUPS.len()].1),
+            Transform::from_translation(place(k, count)),
+        ));
     }
+    commands.remove_resource::<TroupeToSpawn>();
+}
+
+/// Where the `k`th of `count` dancers stands: rows of four, 1.6 m apart, 2 m between rows,
+/// centred on the stage, the first row nearest the camera.
+fn place(k: usize, count: usize) -> Vec3 {
+    let (row, column) = (k / 4, k % 4);
+    let rows = count.div_ceil(4);
+    let in_row = (count - row * 4).min(4);
+    let x = (column as f32 - (in_row as f32 - 1.0) / 2.0) * 1.6;
+    let z = ((rows as f32 - 1.0) / 2.0 - row as f32) * 2.0;
+    Vec3::new(x, 0.0, z)
 }
 
 /// The lit floor and the camera.
