@@ -84,7 +84,8 @@ pub struct Section {
     pub first_bar: u32,
     /// How many bars it spans.
     pub bars: u32,
-    /// `A`, `B`, …: sections with the same label sound alike (a chorus and its repeats).
+    /// `A`, `B`, …: sections with the same label sound alike (a chorus and its repeats); `A′`,
+    /// `A′′`: an `A` that comes back much louder or softer.
     pub label: String,
 }
 

@@ -52,7 +52,8 @@ pub struct SectionStarted {
     pub song: Entity,
     /// The section's number in the song's structure (0 = the first).
     pub index: usize,
-    /// Its label: sections with the same label sound alike (`A`, `B`, `A` again …).
+    /// Its label: sections with the same label sound alike (`A`, `B`, `A` again …); `A′` is an
+    /// `A` that comes back much louder or softer.
     pub label: String,
     /// Its first bar (0 = the song's first bar).
     pub first_bar: u32,
