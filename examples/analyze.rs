@@ -200,9 +200,8 @@ fn print_summary(map: &BeatMap) {
         structure.sections.len()
     );
     for section in &structure.sections {
-        let bars = &structure.bars[section.first_bar as usize..(section.first_bar + section.bars) as usize];
-        let energy = bars.iter().map(|b| b.energy).sum::<f32>() / bars.len().max(1) as f32;
-        let start = bars.first().map_or(0.0, |b| b.start);
+        let energy = structure.section_energy(section);
+        let start = structure.bars.get(section.first_bar as usize).map_or(0.0, |b| b.start);
         println!(
             "  {} at {start:7.2} s: bars {:3} to {:3}, energy {energy:.2}",
             section.label,

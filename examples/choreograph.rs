@@ -92,8 +92,7 @@ fn run() -> Result<(), String> {
     );
     for choice in &troupe.sections {
         let section = &choice.section;
-        let bars = &structure.bars[section.first_bar as usize..(section.first_bar + section.bars) as usize];
-        let energy = bars.iter().map(|b| b.energy).sum::<f32>() / bars.len().max(1) as f32;
+        let energy = structure.section_energy(section);
         // A phrase danced half-time (a move a beat) is marked with a `/2`.
         let tiers: Vec<String> = choice
             .tiers

@@ -1,6 +1,7 @@
 //! Music structure: bars grouped into phrases, phrases into sections with labels that mark
-//! repeats (A, B, A, and A′ for a much louder or softer A), and an energy value per bar. Choreography reads it to give a phrase a
-//! figure, a repeated section its figures again, and loud bars big moves.
+//! repeats (A, B, A, and A′ for a much louder or softer A), and an energy value per bar.
+//! Choreography reads it to give a phrase a figure, a repeated section its figures again, and
+//! loud bars big moves.
 //!
 //! Method (after Foote, "Automatic audio segmentation using a measure of audio novelty",
 //! ICME 2000): a feature vector per bar (chroma for harmony, band energies for timbre,
@@ -99,6 +100,11 @@ impl Structure {
     pub fn section_starts(&self) -> Vec<f64> {
         self.sections.iter().filter_map(|s| self.bars.get(s.first_bar as usize).map(|b| b.start)).collect()
     }
+
+    /// The mean energy of `section`'s bars.
+    pub fn section_energy(&self, section: &Section) -> f32 {
+        mean_energy(section, &self.bars)
+    }
 }
 
 /// The structure of `audio` on the bars of `map`.
@@ -117,7 +123,7 @@ pub fn analyze_structure(audio: &Audio, map: &BeatMap) -> Structure {
     let vectors: Vec<Vec<f32>> = normalised_vectors(&features);
     let similarity = self_similarity(&vectors);
     let novelty = checkerboard_novelty(&similarity, KERNEL_BARS);
-    let sections = labelled_sections(&boundaries(&novelty), bar_count as u32, &similarity, &energy);
+    let sections = labelled_sections(&boundaries(&novelty), &similarity, &bars);
     let phrases = sections.iter().flat_map(section_phrases).collect();
     Structure { bars, phrases, sections }
 }
@@ -343,11 +349,12 @@ fn section_phrases(section: &Section) -> Vec<Phrase> {
     phrases
 }
 
-/// Sections between the boundaries, each labelled like the earliest section it resembles. A
-/// section that resembles an earlier one but is much louder or softer (mean energies
-/// [`SAME_ENERGY`] or more apart) is a variation: `A′` for a varied `A` (`A′′` for a second
-/// variation), a label of its own that later sections can repeat.
-fn labelled_sections(boundaries: &[u32], bar_count: u32, similarity: &[Vec<f32>], energy: &[f32]) -> Vec<Section> {
+/// Sections between the boundaries over `bars`, each labelled like the earlier section it
+/// resembles most. A section that resembles an earlier one but is much louder or softer (mean
+/// energies [`SAME_ENERGY`] or more apart) is a variation: `A′` for a varied `A` (`A′′` for a
+/// second variation), a label of its own that later sections can repeat.
+fn labelled_sections(boundaries: &[u32], similarity: &[Vec<f32>], bars: &[BarInfo]) -> Vec<Section> {
+    let bar_count = bars.len() as u32;
     let mut sections: Vec<Section> = boundaries
         .iter()
         .enumerate()
@@ -356,7 +363,7 @@ fn labelled_sections(boundaries: &[u32], bar_count: u32, similarity: &[Vec<f32>]
             Section { first_bar, bars: end - first_bar, label: String::new() }
         })
         .collect();
-    let energies: Vec<f32> = sections.iter().map(|s| mean_energy(s, energy)).collect();
+    let energies: Vec<f32> = sections.iter().map(|s| mean_energy(s, bars)).collect();
     let mut next_letter = 0u8;
     for k in 0..sections.len() {
         let alike: Vec<(usize, f32)> = (0..k)
@@ -390,9 +397,9 @@ fn comparable(a: &Section, b: &Section) -> bool {
 }
 
 /// The mean energy of a section's bars.
-fn mean_energy(section: &Section, energy: &[f32]) -> f32 {
-    let bars = &energy[section.first_bar as usize..(section.first_bar + section.bars) as usize];
-    bars.iter().sum::<f32>() / bars.len().max(1) as f32
+fn mean_energy(section: &Section, bars: &[BarInfo]) -> f32 {
+    let inside = bars.iter().skip(section.first_bar as usize).take(section.bars as usize);
+    inside.clone().map(|b| b.energy).sum::<f32>() / inside.count().max(1) as f32
 }
 
 /// How alike two sections are: the mean similarity of their bars taken in step (bar k of one
@@ -468,10 +475,14 @@ mod tests {
         let similarity: Vec<Vec<f32>> =
             (0..50).map(|a| (0..50).map(|b| if group(a) == group(b) { 0.9 } else { -0.4 }).collect()).collect();
         let section_energy = [0.3f32, 0.3, 0.5, 0.35, 0.8, 0.85, 0.05];
-        let energy: Vec<f32> =
-            (0..50u32).map(|bar| section_energy[starts.iter().rposition(|&s| s <= bar).unwrap()]).collect();
-        let labels: Vec<String> =
-            labelled_sections(&starts, 50, &similarity, &energy).into_iter().map(|s| s.label).collect();
+        let bars: Vec<BarInfo> = (0..50u32)
+            .map(|bar| BarInfo {
+                start: f64::from(bar) * 2.0,
+                energy: section_energy[starts.iter().rposition(|&s| s <= bar).unwrap()],
+                loudness_db: -20.0,
+            })
+            .collect();
+        let labels: Vec<String> = labelled_sections(&starts, &similarity, &bars).into_iter().map(|s| s.label).collect();
         // The lead-in is too short to be compared with the sections after it.
         assert_eq!(labels, ["A", "B", "C", "B", "B′", "B′", "B′′"]);
     }

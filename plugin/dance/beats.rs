@@ -60,8 +60,7 @@ pub(crate) fn announce_beats(
                     structure.sections.iter().position(|s| s.first_bar == beat.bar).filter(|_| first_of_bar)
                 {
                     let section = &structure.sections[k];
-                    let bars = &structure.bars[section.first_bar as usize..(section.first_bar + section.bars) as usize];
-                    let energy = bars.iter().map(|b| b.energy).sum::<f32>() / bars.len().max(1) as f32;
+                    let energy = structure.section_energy(section);
                     let started = SectionStarted {
                         song,
                         index: k,
