@@ -10,8 +10,10 @@
 //!    strength wins (duple/triple level check); sections that follow a pulse
 //!    4/3, 3/2, 2/3 or 3/4 as fast as the song's main tempo are tracked again at
 //!    that tempo unless they land on clearly more onset strength per second;
-//! 4. sections that drifted onto the off-beat are moved back onto the grid of
-//!    the longest section (phase slips);
+//! 4. in a song at one steady tempo, sections that slid a half or a quarter beat
+//!    off are moved back onto the one grid most beats share (steady grid);
+//!    elsewhere, sections that drifted onto the off-beat are moved back onto the
+//!    grid of the longest section (phase slips);
 //! 5. a beat phase check: in swung music, beats on the swung off-beat move on by
 //!    a third of a period; otherwise beats move by half a period when the
 //!    positions between them carry more onset energy in the upper spectrum and
@@ -21,6 +23,7 @@
 //!
 //! See `docs/analysis.md` for the reasoning and measured accuracy.
 
+mod grid;
 mod kweight;
 mod level;
 mod loudness;
@@ -155,7 +158,7 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
     let score = smooth(&novelty, estimate.period / 32.0);
     let frames = level::best_level(&score, &estimate.local_period, &estimate.tempogram, params.tightness);
     let frames = sections::at_main_tempo(&score, frames, &estimate.tempogram, params.tightness);
-    let frames = slips::align(&frames, &score);
+    let frames = grid::steady(&frames, score.len()).unwrap_or_else(|| slips::align(&frames, &score));
     let curves = phase_curves(&features, novelty);
     let frames = match phase::best_shift(&curves, &frames) {
         Some(fraction) => phase::shift(&frames, fraction, curves.full.len()),
@@ -269,13 +272,18 @@ impl PhaseProbe {
     /// The features ([`phase_feature_names`]) of beats at `beat_times` (seconds); those
     /// outside the song are left out. `None` for fewer than 8 beats.
     pub fn features(&self, beat_times: &[f64]) -> Option<[f64; phase::FEATURES]> {
-        let frames: Vec<usize> = beat_times
+        let frames = self.frames(beat_times);
+        (frames.len() >= 8).then(|| phase::half_beat_features(&self.curves, &frames))
+    }
+
+    /// The frames of `beat_times` that fall inside the song.
+    fn frames(&self, beat_times: &[f64]) -> Vec<usize> {
+        beat_times
             .iter()
             .map(|t| (t * self.frame_rate).round())
             .filter(|&f| f >= 0.0 && f < self.curves.full.len() as f64)
             .map(|f| f as usize)
-            .collect();
-        (frames.len() >= 8).then(|| phase::half_beat_features(&self.curves, &frames))
+            .collect()
     }
 }
 

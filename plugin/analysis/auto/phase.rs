@@ -65,7 +65,7 @@ impl OnsetCurves for PhaseCurves {
 }
 
 /// Positions per beat at which each octave's onsets are read.
-const BINS: usize = 16;
+pub(crate) const BINS: usize = 16;
 /// Per octave: the shape of its onsets over the beat and the backbeat contrast, half
 /// the bins each (see [`PhaseEvidence::features`]).
 const PER_OCTAVE: usize = BINS;
@@ -132,6 +132,17 @@ impl PhaseEvidence {
         self.parity_intervals.iter_mut().for_each(|s| *s *= factor);
     }
 
+    /// Octave `octave`'s rhythm templates: the mean onset at each of the `BINS`
+    /// positions of a beat interval over all intervals, over the even ones and over
+    /// the odd ones.
+    pub fn templates(&self, octave: usize) -> [[f64; BINS]; 3] {
+        let sums = &self.templates[octave];
+        let mean = |sum: &[f64; BINS], count: f64| sum.map(|s| s / count.max(1e-9));
+        let total = self.parity_intervals[0] + self.parity_intervals[1];
+        let both: [f64; BINS] = std::array::from_fn(|k| sums[0][k] + sums[1][k]);
+        [mean(&both, total), mean(&sums[0], self.parity_intervals[0]), mean(&sums[1], self.parity_intervals[1])]
+    }
+
     /// The evidence of the beats moved by half a period: what was halfway is on the beat.
     pub fn move_half(&mut self) {
         for sums in &mut self.bands {
@@ -168,13 +179,11 @@ impl PhaseEvidence {
             *slot = self.log_ratio(curve, HALFWAY);
         }
         let half = BINS / 2;
-        let total = self.parity_intervals[0] + self.parity_intervals[1];
-        for (o, sums) in self.templates.iter().enumerate() {
-            let parity = [0, 1].map(|p| sums[p].map(|s| s / self.parity_intervals[p].max(1e-9)));
-            let mean: [f64; BINS] = std::array::from_fn(|k| (sums[0][k] + sums[1][k]) / total.max(1e-9));
+        for o in 0..OCTAVES {
+            let [mean, even, odd] = self.templates(o);
             let at = 3 + o * PER_OCTAVE;
             let shape = |k: usize| (mean[k] + SHAPE_FLOOR).ln();
-            let contrast = |k: usize| (parity[0][k] - parity[1][k]).abs() / (parity[0][k] + parity[1][k] + SHAPE_FLOOR);
+            let contrast = |k: usize| alternation(&even, &odd, k);
             for k in 0..half {
                 out[at + k] = shape(k) - shape(k + half);
                 out[at + half + k] = contrast(k) - contrast(k + half);
@@ -210,11 +219,17 @@ impl PhaseEvidence {
 }
 
 /// Novelty (unit standard deviation) below which a template's onsets count as silence.
-const SHAPE_FLOOR: f64 = 0.05;
+pub(crate) const SHAPE_FLOOR: f64 = 0.05;
+
+/// How much the onsets at position `k` of the even and the odd beat intervals differ,
+/// 0..1: a snare on every other beat alternates, hi-hats on every beat do not.
+pub(crate) fn alternation(even: &[f64; BINS], odd: &[f64; BINS], k: usize) -> f64 {
+    (even[k] - odd[k]).abs() / (even[k] + odd[k] + SHAPE_FLOOR)
+}
 
 /// The evidence of `beats`, every interval once, the band curves read within a
 /// sixteenth of the median beat interval.
-fn song_evidence(curves: &PhaseCurves, beats: &[usize]) -> PhaseEvidence {
+pub(crate) fn song_evidence(curves: &PhaseCurves, beats: &[usize]) -> PhaseEvidence {
     let radius = radius(beats);
     let mut evidence = PhaseEvidence::default();
     for (j, w) in beats.windows(2).enumerate() {
