@@ -123,14 +123,12 @@ fn runs(at: &[f64]) -> Vec<Run> {
     let mut out = Vec::new();
     let mut start = 0;
     for k in 1..=at.len() {
-        let continues = k < at.len()
-            && (at[k] - at[k - 1]).round() == 1.0
-            && wrap(at[k] - at[start]).abs() <= TOLERANCE;
+        let continues =
+            k < at.len() && (at[k] - at[k - 1]).round() == 1.0 && wrap(at[k] - at[start]).abs() <= TOLERANCE;
         if !continues {
             if k - start >= MIN_RUN {
-                let (sin, cos) = at[start..k]
-                    .iter()
-                    .fold((0.0, 0.0), |(s, c), &a| (s + (TAU * a).sin(), c + (TAU * a).cos()));
+                let (sin, cos) =
+                    at[start..k].iter().fold((0.0, 0.0), |(s, c), &a| (s + (TAU * a).sin(), c + (TAU * a).cos()));
                 out.push(Run { beats: start..k, offset: sin.atan2(cos) / TAU });
             }
             start = k;
@@ -264,7 +262,8 @@ mod tests {
         }
         assert_eq!(steady(&beats, FRAMES), None);
         // A step from 46.3 to 40 frames a beat halfway.
-        let step: Vec<usize> = (0..120usize).map(|k| 20 + (k.min(60) as f64 * PERIOD) as usize + k.saturating_sub(60) * 40).collect();
+        let step: Vec<usize> =
+            (0..120usize).map(|k| 20 + (k.min(60) as f64 * PERIOD) as usize + k.saturating_sub(60) * 40).collect();
         assert_eq!(steady(&step, FRAMES), None);
         // Too few beats to tell.
         assert_eq!(steady(&grid(20), FRAMES), None);

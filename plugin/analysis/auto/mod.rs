@@ -28,6 +28,8 @@ mod kweight;
 mod level;
 mod loudness;
 mod meter;
+pub(crate) mod octave;
+mod octave_weights;
 pub(crate) mod phase;
 mod phase_weights;
 mod sections;
@@ -164,6 +166,7 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
         Some(fraction) => phase::shift(&frames, fraction, curves.full.len()),
         None => frames,
     };
+    let frames = octave::doubled(&curves, &frames, fps, params.max_bpm).unwrap_or(frames);
     if frames.len() < 2 {
         return Err(AnalysisError::NoBeats);
     }
@@ -276,6 +279,14 @@ impl PhaseProbe {
         (frames.len() >= 8).then(|| phase::half_beat_features(&self.curves, &frames))
     }
 
+    /// The tempo octave features ([`octave_feature_names`]) of beats at `beat_times`
+    /// (seconds), for fitting the octave model (`tools/octave/fit.py`). `None` for
+    /// fewer than 8 beats.
+    pub fn octave_features(&self, beat_times: &[f64]) -> Option<[f64; octave::FEATURES]> {
+        let frames = self.frames(beat_times);
+        (frames.len() >= 8).then(|| octave::features(&self.curves, &frames, self.frame_rate))
+    }
+
     /// The frames of `beat_times` that fall inside the song.
     fn frames(&self, beat_times: &[f64]) -> Vec<usize> {
         beat_times
@@ -285,6 +296,11 @@ impl PhaseProbe {
             .map(|f| f as usize)
             .collect()
     }
+}
+
+/// Names of the tempo octave features, in the order of [`PhaseProbe::octave_features`].
+pub fn octave_feature_names() -> Vec<String> {
+    octave::feature_names()
 }
 
 /// Names of the beat phase features, in the order of [`PhaseProbe::features`]: the three
