@@ -18,8 +18,10 @@
 //!    a third of a period; otherwise beats move by half a period when the
 //!    positions between them carry more onset energy in the upper spectrum and
 //!    the kick/bass band together;
-//! 6. meter and bar phase from beat-synchronous bass accents and chord changes;
-//! 7. BS.1770 loudness quantised to levels 1..=5 relative to the song.
+//! 6. a tempo octave check: where a small fitted model of where each band's onsets
+//!    sit within the beats says they are every other beat, the beats halfway are added;
+//! 7. meter and bar phase from beat-synchronous bass accents and chord changes;
+//! 8. BS.1770 loudness quantised to levels 1..=5 relative to the song.
 //!
 //! See `docs/analysis.md` for the reasoning and measured accuracy.
 
