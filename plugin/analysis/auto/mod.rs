@@ -164,11 +164,17 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
     let frames = sections::at_main_tempo(&score, frames, &estimate.tempogram, params.tightness);
     let frames = grid::steady(&frames, score.len()).unwrap_or_else(|| slips::align(&frames, &score));
     let curves = phase_curves(&features, novelty);
-    let frames = match phase::best_shift(&curves, &frames) {
+    let phase_checked = |frames: Vec<usize>| match phase::best_shift(&curves, &frames) {
         Some(fraction) => phase::shift(&frames, fraction, curves.full.len()),
         None => frames,
     };
-    let frames = octave::doubled(&curves, &frames, fps, params.max_bpm).unwrap_or(frames);
+    let frames = phase_checked(frames);
+    // Doubled beats are checked again: at half the tempo the check could only choose
+    // between two beats, and the off-beat is a quarter of the way now.
+    let frames = match octave::doubled(&curves, &frames, fps, params.max_bpm) {
+        Some(doubled) => phase_checked(doubled),
+        None => frames,
+    };
     if frames.len() < 2 {
         return Err(AnalysisError::NoBeats);
     }
