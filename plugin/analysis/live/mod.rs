@@ -407,7 +407,12 @@ impl LiveTracker {
             let heard = (self.heard as usize).min(self.window_frames).min(recent.len());
             let reference = self.anchor.map(|a| a.frame);
             let fresh = self.tempo.changed();
-            if let Some(moved) = self.grid.update(&recent[recent.len() - heard..], n, period, reference, fresh) {
+            let moved = self.grid.update(&recent[recent.len() - heard..], n, period, reference, fresh);
+            if fresh {
+                // The evidence is about the old tempo's beats. Read as a half move, a jump of
+                // about half a period to the new beats would swap it and move them off-beat.
+                self.phase.restart();
+            } else if let Some(moved) = moved {
                 self.phase.moved(moved);
             }
         }

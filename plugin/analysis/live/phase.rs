@@ -110,9 +110,15 @@ impl PhaseCheck {
         if (fraction.abs() - 0.5).abs() < 0.15 {
             self.evidence.move_half();
         } else {
-            self.evidence = PhaseEvidence::default();
-            self.measured = 0;
+            self.restart();
         }
+    }
+
+    /// The evidence so far says nothing about the beats to come (a new tempo, or beats moved
+    /// by other than half a period).
+    pub fn restart(&mut self) {
+        self.evidence = PhaseEvidence::default();
+        self.measured = 0;
     }
 
     /// The fraction of a period the beats should move by, if they should; the evidence

@@ -10,11 +10,10 @@ const COMB_WEIGHTS: [f64; 4] = [1.0, 0.5, 0.25, 0.5];
 const HALF_WEIGHT: f64 = 0.5;
 /// The metrical levels the level check weighs against the comb's period.
 const LEVELS: [f64; 3] = [1.0, 2.0 / 3.0, 1.5];
-/// The change detector's autocorrelation memory, seconds. With 1 s (and a 0.3-s hold) a
-/// step from 100 to 130 BPM is followed after 5 beats and one from 140 to 110 after 4, against
-/// 7 and 7 with 2 s and 0.8 s, the live F on 83 songs unchanged (medleys 0.891 → 0.892,
-/// Freedoom 0.763 → 0.759, grooves 0.688 → 0.691, modules 0.734); 0.8 s switched to a wrong
-/// tempo on the 100 → 130 step.
+/// The change detector's autocorrelation memory, seconds. With 1 s (and a 0.2-s hold) a
+/// step from 100 to 130 BPM is followed after 4 beats and one from 140 to 110 after 4, against
+/// 7 and 7 with 2 s and 0.8 s; 0.8 s switched to a wrong tempo on the 100 → 130 step
+/// (docs/analysis.md).
 const SHORT_MEMORY_SECONDS: f64 = 1.0;
 /// The short memory's best period must differ from the current one by more than this share…
 const CHANGE_SHARE: f64 = 0.04;
@@ -22,9 +21,9 @@ const CHANGE_SHARE: f64 = 0.04;
 const RELATIVES: [f64; 4] = [0.5, 2.0 / 3.0, 1.5, 2.0];
 /// … its score must be this many times the short score at the current period's peak …
 const CHANGE_MARGIN: f64 = 1.5;
-/// … and it must hold (within a frame) for this many seconds of updates (0.2 s switched to a
-/// wrong tempo on the 100 → 130 step).
-const CHANGE_SECONDS: f64 = 0.3;
+/// … and it must hold (within a frame) for this many seconds of updates (0.3 s: 5 beats to
+/// follow the 100 → 130 step).
+const CHANGE_SECONDS: f64 = 0.2;
 
 /// The tempo estimate of the stream so far.
 pub(super) struct TempoTracker {

@@ -97,13 +97,12 @@ fn beats_to_follow(truth: &[f64], announced: &[f64], change: usize, end: usize) 
 
 #[test]
 fn a_tempo_change_is_followed() {
-    // The target is 4 beats; measured with the defaults: 5 (100→130) and 4 (140→110); 7 and 7
-    // with the change detector's earlier 2-s memory and 0.8-s hold, 12 and 12 before the
-    // detector (a short-memory autocorrelation whose best period, held for a while, replaces
-    // the long memory's). The detector needs its 1-s memory to turn over and its 0.3-s hold;
-    // the beats then settle on the new grid over about two more. These bounds keep it from
-    // getting worse.
-    for (before, after, within) in [(100.0, 130.0, 5), (140.0, 110.0, 4)] {
+    // The target is 4 beats; measured with the defaults: 4 (100→130) and 4 (140→110); 5 and 4
+    // with a 0.3-s hold, 7 and 7 with the change detector's earlier 2-s memory and 0.8-s hold,
+    // 12 and 12 before the detector (a short-memory autocorrelation whose best period, held
+    // for a while, replaces the long memory's). The detector needs its 1-s memory to turn
+    // over and its 0.2-s hold; the beats then land on the new grid at once.
+    for (before, after, within) in [(100.0, 130.0, 4), (140.0, 110.0, 4)] {
         let (samples, truth) = groove(&[(before, 24, 0.0), (after, 40, 0.0)]);
         let (beats, _) = track(&samples, 512);
         let needed = beats_to_follow(&truth, &times(&beats), 24, 63);
