@@ -25,7 +25,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'phase'))
-from fit import fit, read, song_weights  # noqa: E402
+from fit import arguments, fit, read, song_weights  # noqa: E402
 
 PENALTY = 0.01
 # The model is only asked where doubling stays within the tracker's range (40..240 BPM):
@@ -82,18 +82,8 @@ def cross_validate(meta, x):
 
 
 def main():
-    args = sys.argv[1:]
-    cv = '--cv' in args
-    if cv:
-        args.remove('--cv')
-    out = None
-    if '--write' in args:
-        k = args.index('--write')
-        out = args[k + 1]
-        del args[k:k + 2]
-    if len(args) != 1:
-        raise SystemExit(__doc__)
-    names, meta, x = read(args[0])
+    path, cv, out = arguments(__doc__)
+    names, meta, x = read(path)
     tempo = x[:, names.index('tempo')]
     keep = (tempo >= ASKED[0]) & (tempo <= ASKED[1])
     meta, x = [m for m, k in zip(meta, keep) if k], x[keep]

@@ -98,7 +98,8 @@ def song_weights(meta, rows):
     return np.array([1.0 / windows[meta[i][:2]] / songs[meta[i][0]] for i in rows])
 
 
-def main():
+def arguments(usage):
+    """The command line: the features table, whether --cv was given, and --write's file."""
     args = sys.argv[1:]
     cv = '--cv' in args
     if cv:
@@ -109,8 +110,13 @@ def main():
         out = args[k + 1]
         del args[k:k + 2]
     if len(args) != 1:
-        raise SystemExit(__doc__)
-    names, meta, x = read(args[0])
+        raise SystemExit(usage)
+    return args[0], cv, out
+
+
+def main():
+    path, cv, out = arguments(__doc__)
+    names, meta, x = read(path)
     prior = np.array([PRIOR.get(n, 0.0) for n in names])
     if cv:
         cross_validate(names, meta, x, prior)
