@@ -6,9 +6,9 @@
 //! ```
 //! For every song with a truth in each FOLDER (`X.wav` + `X.beats`, and its `manifest.tsv`
 //! row when there is one): the features of its true beats (`label` = beat) and of every
-//! other true beat, from the first and from the second (`label` = every_other): what the
-//! tracker sees when it is right and when it follows half the tempo. Tab-separated, one
-//! header line.
+//! other true beat, from the first or from the second, whichever the phase check keeps
+//! (`label` = every_other; both where it keeps both): what the tracker sees when it is right
+//! and when it follows half the tempo. Tab-separated, one header line.
 
 #[path = "support/dev_set.rs"]
 mod dev_set;
@@ -34,6 +34,10 @@ fn main() -> std::process::ExitCode {
             let every_other = |first: usize| truth.iter().skip(first).step_by(2).copied().collect();
             vec![("beat", truth.to_vec()), ("every_other", every_other(0)), ("every_other", every_other(1))]
         },
-        |probe, beats| probe.octave_features(beats),
+        // The tracker sees every other beat only after the phase check: the half-tempo grid it
+        // keeps, not the one it would move.
+        |probe, label, beats| {
+            (label == "beat" || probe.phase_kept(beats)).then(|| probe.octave_features(beats)).flatten()
+        },
     ))
 }

@@ -39,6 +39,6 @@ fn main() -> std::process::ExitCode {
                 .map(|start| ("window", truth[start..(start + WINDOW).min(truth.len())].to_vec()));
             windows.chain([("song", truth.to_vec())]).collect()
         },
-        |probe, beats| probe.features(beats),
+        |probe, _, beats| probe.features(beats),
     ))
 }

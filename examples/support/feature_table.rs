@@ -12,14 +12,14 @@ use crate::dev_set;
 
 /// Writes the table of `folders` to standard output: the label column is called `label`, the
 /// feature columns `names`; `lists` gives a song's labelled beat lists from its true beats,
-/// `features` one list's features (none: no row).
+/// `features` the features of one list, given its label (none: no row).
 pub fn write<const N: usize>(
     folders: &[PathBuf],
     usage: &str,
     label: &str,
     names: &[String],
     lists: impl Fn(&[f64]) -> Vec<(&'static str, Vec<f64>)>,
-    features: impl Fn(&PhaseProbe, &[f64]) -> Option<[f64; N]>,
+    features: impl Fn(&PhaseProbe, &str, &[f64]) -> Option<[f64; N]>,
 ) -> Result<(), String> {
     if folders.is_empty() || folders.iter().any(|f| f.to_string_lossy().starts_with('-')) {
         return Err(usage.into());
@@ -40,7 +40,7 @@ fn write_song<const N: usize>(
     set: &str,
     song: &dev_set::DevSong,
     lists: &impl Fn(&[f64]) -> Vec<(&'static str, Vec<f64>)>,
-    features: &impl Fn(&PhaseProbe, &[f64]) -> Option<[f64; N]>,
+    features: &impl Fn(&PhaseProbe, &str, &[f64]) -> Option<[f64; N]>,
 ) -> Result<(), String> {
     let truth: Vec<f64> = song.truth()?.iter().map(|b| b.time).collect();
     let bytes = std::fs::read(&song.audio).map_err(|e| e.to_string())?;
@@ -48,7 +48,7 @@ fn write_song<const N: usize>(
     let probe = PhaseProbe::new(&audio, &AutoParams::default()).map_err(|e| e.to_string())?;
     let groups = song.groups().join(",");
     for (label, beats) in lists(&truth) {
-        if let Some(values) = features(&probe, &beats) {
+        if let Some(values) = features(&probe, label, &beats) {
             let values: Vec<String> = values.iter().map(|v| format!("{v:.5}")).collect();
             println!("{set}\t{}\t{groups}\t{label}\t{}", song.name, values.join("\t"));
         }

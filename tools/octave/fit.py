@@ -7,8 +7,8 @@
 The model decides whether a song's tracked beats are its beat or every other beat of it:
 a beat is added halfway between each two where the weighted sum of their octave features is
 positive (`plugin/analysis/auto/octave.rs`). Each song gives the features of its true beats
-(label `beat`) and of every other true beat, from the first and from the second
-(`every_other`), so a logistic regression (the last feature is a constant: its weight is the
+(label `beat`) and of every other true beat, from the first or the second, the one the
+tracker's phase check keeps (`every_other`), so a logistic regression (the last feature is a constant: its weight is the
 intercept) fits the weights. It is fitted on the songs not marked `split=held` of the sets not in NEVER_FITTED, each set
 weighing the same, and each song within it, the two labels of a song alike, with an L2
 penalty, on the rows where the model is asked (ASKED). Prints, per set and split, how many songs' true beats are kept and how many of

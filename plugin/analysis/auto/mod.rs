@@ -295,6 +295,12 @@ impl PhaseProbe {
         (frames.len() >= 8).then(|| octave::features(&self.curves, &frames, self.frame_rate))
     }
 
+    /// Whether the phase check keeps beats at `beat_times` (seconds) where they are: the
+    /// beats the tracker would go on with.
+    pub fn phase_kept(&self, beat_times: &[f64]) -> bool {
+        phase::best_shift(&self.curves, &self.frames(beat_times)).is_none()
+    }
+
     /// The frames of `beat_times` that fall inside the song.
     fn frames(&self, beat_times: &[f64]) -> Vec<usize> {
         beat_times

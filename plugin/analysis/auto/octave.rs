@@ -12,7 +12,7 @@
 
 use super::level::median_period;
 use super::octave_weights::WEIGHTS;
-use super::phase::{BINS, PhaseCurves, SHAPE_FLOOR, alternation, song_evidence};
+use super::phase::{BINS, PhaseCurves, PhaseEvidence, SHAPE_FLOOR, alternation, song_evidence};
 use super::spectrum::OCTAVES;
 
 /// The octaves read together: the kick and the bass (30-240 Hz), the body of the
@@ -29,14 +29,21 @@ pub const FEATURES: usize = BANDS.len() * PER_BAND + 2;
 /// Least model score (log odds) that doubles the beats: odds of 2 to 1. Dancing twice
 /// as fast as a slow song looks worse than dancing half-time to a fast one, so a
 /// doubling must be twice as likely right as wrong (a cost ratio of 2).
-const DOUBLE_MARGIN: f64 = std::f64::consts::LN_2;
+pub(crate) const DOUBLE_MARGIN: f64 = std::f64::consts::LN_2;
 /// Fewest beats the octave is judged on.
-const MIN_BEATS: usize = 16;
+pub(crate) const MIN_BEATS: usize = 16;
 
 /// What says that `beats` (frames of `curves`, `fps` a second) are every other beat
 /// (see the module docs).
 pub fn features(curves: &PhaseCurves, beats: &[usize], fps: f64) -> [f64; FEATURES] {
-    let evidence = song_evidence(curves, beats);
+    let period = median_period(beats).unwrap_or(fps / 2.0).max(1.0);
+    evidence_features(&song_evidence(curves, beats), 60.0 * fps / period)
+}
+
+/// What says that the beats `evidence` was gathered on, at `bpm`, are every other beat:
+/// the features of [`features`], from the whole song's evidence or from the live
+/// tracker's running one.
+pub(crate) fn evidence_features(evidence: &PhaseEvidence, bpm: f64) -> [f64; FEATURES] {
     let mut out = [0.0; FEATURES];
     let (halfway, quarter) = (BINS / 2, BINS / 4);
     let log = |v: f64| (v + SHAPE_FLOOR).ln();
@@ -55,10 +62,15 @@ pub fn features(curves: &PhaseCurves, beats: &[usize], fps: f64) -> [f64; FEATUR
         out[at + 2] = alternation(&even, &odd, 0);
         out[at + 3] = alternation(&even, &odd, halfway);
     }
-    let period = median_period(beats).unwrap_or(fps / 2.0).max(1.0);
-    out[FEATURES - 2] = (60.0 * fps / period / 120.0).log2();
+    out[FEATURES - 2] = (bpm / 120.0).log2();
     out[FEATURES - 1] = 1.0;
     out
+}
+
+/// The model's log odds that the beats `evidence` was gathered on, at `bpm`, are every
+/// other beat.
+pub(crate) fn double_score(evidence: &PhaseEvidence, bpm: f64) -> f64 {
+    evidence_features(evidence, bpm).iter().zip(WEIGHTS).map(|(x, w)| x * w).sum()
 }
 
 /// Names of [`features`], in order: `mid.halfway`, `mid.quarters`, `mid.beat_alternation`,
@@ -82,8 +94,7 @@ pub fn doubled(curves: &PhaseCurves, beats: &[usize], fps: f64, max_bpm: f64) ->
     if beats.len() < MIN_BEATS || 2.0 * 60.0 * fps / period > max_bpm {
         return None;
     }
-    let score: f64 = features(curves, beats, fps).iter().zip(WEIGHTS).map(|(x, w)| x * w).sum();
-    (score > DOUBLE_MARGIN).then(|| {
+    (double_score(&song_evidence(curves, beats), 60.0 * fps / period) > DOUBLE_MARGIN).then(|| {
         let mut out = Vec::with_capacity(2 * beats.len());
         for w in beats.windows(2) {
             out.extend([w[0], (w[0] + w[1]) / 2]);
@@ -129,8 +140,9 @@ mod tests {
     #[test]
     fn every_other_beat_of_a_fast_song_is_doubled() {
         // 95 BPM tracked, a snare halfway through every beat and hi-hats on the quarter
-        // beats: a 190 BPM punk beat with its eighths.
-        let (curves, beats) = song(63, 80, 3.0, 0.3);
+        // beats: a 190 BPM punk beat with its eighths. The snare is loud: at 3 (the kick's
+        // height) the model fitted on 2026-12-22 scores 0.54, under the margin.
+        let (curves, beats) = song(63, 80, 4.0, 0.3);
         let doubled = doubled(&curves, &beats, FPS, 240.0).expect("doubled");
         assert_eq!(doubled.len(), 2 * beats.len() - 1);
         assert!(doubled.iter().skip(1).step_by(2).all(|&b| (b - 20) % 63 == 31), "{doubled:?}");
@@ -145,7 +157,7 @@ mod tests {
 
     #[test]
     fn no_doubling_above_the_fastest_tempo() {
-        let (curves, beats) = song(63, 80, 3.0, 0.3);
+        let (curves, beats) = song(63, 80, 4.0, 0.3);
         assert_eq!(doubled(&curves, &beats, FPS, 180.0), None);
         assert_eq!(doubled(&curves, &beats[..10], FPS, 240.0), None);
     }

@@ -6,4 +6,4 @@ use super::octave::FEATURES;
 /// Weights of the doubling decision: a beat is added halfway between each two where
 /// the weighted sum of the features is positive.
 #[rustfmt::skip]
-pub const WEIGHTS: [f64; FEATURES] = [1.3864, -0.2977, -1.0662, -0.0925, -0.8558, 0.1308, -0.2479, 0.0023, 1.4649, -0.8861, -0.8037, -0.4481, -4.0681, -0.5610];
+pub const WEIGHTS: [f64; FEATURES] = [0.9595, -0.3304, -1.1208, -0.4086, -0.8310, 0.2011, -0.2484, -0.2160, 1.1254, -0.8071, -0.4505, -0.7713, -4.3632, -0.7101];
