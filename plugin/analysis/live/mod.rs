@@ -15,7 +15,11 @@
 //!    chain's last beat and the period give the grid the next beats are predicted on. A window
 //!    nearer the announced beats' off-beat than their beat replaces them only when it scores
 //!    clearly more. Each beat is announced once it is within the lead time, and is final.
-//! 4. **Bar and level** (`meter`, `loudness`): the low band's accents at the passed beats give
+//! 4. **Tempo octave**: fast music is often followed at half its tempo (the prior leans to
+//!    120 BPM). The offline tempo octave model (`auto::octave`) reads the phase check's running
+//!    templates; where it says the beats are every other beat (by the offline margin, or more
+//!    with less than 32 beats of evidence), the period halves until the tempo or level changes.
+//! 5. **Bar and level** (`meter`, `loudness`): the low band's accents at the passed beats give
 //!    the meter and the downbeat; the momentary loudness against the song's loudness so far
 //!    gives the level 1..=5.
 //!
@@ -376,6 +380,17 @@ impl LiveTracker {
             anchor.frame += fraction * period;
             self.grid.move_by(fraction);
         }
+        // Fast music followed at half its tempo: the beats halfway are beats too.
+        let doubled = match self.tempo.period() {
+            Some(period) if !self.tempo.doubled() && 2.0 * 60.0 * self.fps / period <= self.params.max_bpm => {
+                let says = self.phase.says_double(60.0 * self.fps / period);
+                if says {
+                    self.tempo.double();
+                }
+                says
+            }
+            _ => false,
+        };
 
         if self.loudness.momentary() > self.params.silence_lufs {
             self.heard += 1;
@@ -399,6 +414,7 @@ impl LiveTracker {
         }
         if let Some(period) = self.tempo.period()
             && (n.is_multiple_of(self.hop_frames)
+                || doubled
                 || (n.is_multiple_of(self.update_frames) && self.tempo.changed())
                 || self.grid.next_at_or_after(0.0).is_none())
         {
@@ -406,7 +422,7 @@ impl LiveTracker {
             let recent = self.tempo.recent();
             let heard = (self.heard as usize).min(self.window_frames).min(recent.len());
             let reference = self.anchor.map(|a| a.frame);
-            let fresh = self.tempo.changed();
+            let fresh = doubled || self.tempo.changed();
             let moved = self.grid.update(&recent[recent.len() - heard..], n, period, reference, fresh);
             if fresh {
                 // The evidence is about the old tempo's beats. Read as a half move, a jump of

@@ -10,6 +10,7 @@ use std::collections::VecDeque;
 
 use super::novelty::Novelty;
 use super::onset::OnsetFrame;
+use crate::analysis::auto::octave;
 use crate::analysis::auto::phase::{CURVES, OnsetCurves, PhaseEvidence};
 
 /// Frames of the curves kept: the longest beat interval read (1 s at 60 BPM) and more.
@@ -121,14 +122,26 @@ impl PhaseCheck {
         self.measured = 0;
     }
 
+    /// Whether the tempo octave model (`auto::octave`) says the beats measured, at `bpm`, are
+    /// every other beat, by its margin scaled like the half move's.
+    pub fn says_double(&self, bpm: f64) -> bool {
+        // With less evidence than the offline tracker has, the bar is higher, never lower.
+        self.measured >= self.min_beats.max(octave::MIN_BEATS as u32)
+            && octave::double_score(&self.evidence, bpm) > octave::DOUBLE_MARGIN * self.margin_scale().max(1.0)
+    }
+
+    /// The margins' scale: the score's noise falls as the evidence grows, the bar with it.
+    fn margin_scale(&self) -> f64 {
+        (MARGIN_BEATS / self.evidence.intervals().max(1e-9)).sqrt()
+    }
+
     /// The fraction of a period the beats should move by, if they should; the evidence
     /// follows the move.
     pub fn take_verdict(&mut self) -> Option<f64> {
         if self.measured < self.min_beats {
             return None;
         }
-        // The score's noise falls as the evidence grows: the bar with it.
-        let margin = self.margin * (MARGIN_BEATS / self.evidence.intervals().max(1e-9)).sqrt();
+        let margin = self.margin * self.margin_scale();
         let fraction = self.evidence.shift(margin, false)?;
         self.moved(fraction);
         Some(fraction)

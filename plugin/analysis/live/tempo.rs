@@ -63,6 +63,9 @@ pub(super) struct TempoTracker {
     /// An alternative level needs this many times the current level's beat-grid onset rate.
     level_margin: f64,
     period: Option<f64>,
+    /// While the beats are doubled ([`double`](Self::double)): the period they were doubled
+    /// from, followed as it drifts.
+    doubled_from: Option<f64>,
     /// See [`TempoSetup::level_frames`].
     level_frames: usize,
 }
@@ -130,6 +133,7 @@ impl TempoTracker {
             level: 1.0,
             level_margin: setup.level_margin,
             period: None,
+            doubled_from: None,
             level_frames: setup.level_frames,
         }
     }
@@ -196,7 +200,21 @@ impl TempoTracker {
         };
         self.current = Some(chosen);
         let base = self.refined(chosen);
-        self.period = Some(base * self.check_level(base));
+        let period = base * self.check_level(base);
+        // The doubling holds while the period it was made on does; a new tempo or level asks
+        // again.
+        let was = self.doubled_from;
+        self.doubled_from =
+            self.doubled_from.filter(|&from| !self.changed && (period / from - 1.0).abs() <= CHANGE_SHARE);
+        // The period leaves the doubled one for another level: a change for the beats too.
+        self.changed |= was.is_some() && self.doubled_from.is_none();
+        self.period = Some(match self.doubled_from.as_mut() {
+            Some(from) => {
+                *from = period;
+                period / 2.0
+            }
+            None => period,
+        });
         self.period
     }
 
@@ -225,6 +243,20 @@ impl TempoTracker {
         }
         self.pending = None;
         Some(best)
+    }
+
+    /// Halves the period: the beats followed so far are every other beat (the tempo octave
+    /// model's verdict, `auto::octave`).
+    pub fn double(&mut self) {
+        if let Some(period) = self.period.filter(|_| self.doubled_from.is_none()) {
+            self.doubled_from = Some(period);
+            self.period = Some(period / 2.0);
+        }
+    }
+
+    /// Whether the period is half the one the comb and the level check follow.
+    pub fn doubled(&self) -> bool {
+        self.doubled_from.is_some()
     }
 
     /// Whether the last update switched the period to the change detector's.
@@ -381,6 +413,30 @@ mod tests {
         assert!((p - 50.0).abs() < 0.6, "{p}");
         let p = feed(&mut tempo, 40, 800);
         assert!((p - 40.0).abs() < 0.6, "{p}");
+    }
+
+    #[test]
+    fn a_doubled_period_holds_until_the_tempo_changes() {
+        let mut tempo = TempoTracker::new(&setup());
+        feed(&mut tempo, 50, 800);
+        tempo.double();
+        assert!(tempo.doubled());
+        assert!((tempo.period().unwrap() - 25.0).abs() < 0.3);
+        // Asked again, nothing more happens; the same pulse keeps the doubling.
+        tempo.double();
+        let p = feed(&mut tempo, 50, 400);
+        assert!((p - 25.0).abs() < 0.3 && tempo.doubled() && !tempo.changed(), "{p}");
+        // Another tempo ends it, and that is a change for the beats.
+        let mut changed = false;
+        for k in 0..800 {
+            tempo.push(if k % 40 == 0 { 1.0 } else { 0.0 });
+            if k % 10 == 0 {
+                tempo.update();
+                changed |= tempo.changed();
+            }
+        }
+        let p = tempo.update().unwrap();
+        assert!((p - 40.0).abs() < 0.6 && !tempo.doubled() && changed, "{p} {}", tempo.doubled());
     }
 
     #[test]
