@@ -14,30 +14,25 @@
 mod dev_set;
 #[path = "support/feature_table.rs"]
 mod feature_table;
-#[path = "support/show.rs"]
-mod show;
-
-use std::path::PathBuf;
 
 use bevy_music_dance::analysis::auto::octave_feature_names;
 
 const USAGE: &str = "usage: octave_features FOLDER... > octave.tsv";
 
 fn main() -> std::process::ExitCode {
-    let folders: Vec<PathBuf> = std::env::args().skip(1).map(PathBuf::from).collect();
-    show::exit_code(feature_table::write(
-        &folders,
+    feature_table::main(
         USAGE,
         "label",
         &octave_feature_names(),
-        |truth| {
-            let every_other = |first: usize| truth.iter().skip(first).step_by(2).copied().collect();
-            vec![("beat", truth.to_vec()), ("every_other", every_other(0)), ("every_other", every_other(1))]
+        |probe, truth| {
+            // The tracker meets every other beat only after the phase check: the half-tempo
+            // grid it keeps, not the one it would move.
+            let every_other = (0..2)
+                .map(|first| truth.iter().skip(first).step_by(2).copied().collect::<Vec<f64>>())
+                .filter(|half| probe.phase_kept(half))
+                .map(|half| ("every_other", half));
+            std::iter::once(("beat", truth.to_vec())).chain(every_other).collect()
         },
-        // The tracker sees every other beat only after the phase check: the half-tempo grid it
-        // keeps, not the one it would move.
-        |probe, label, beats| {
-            (label == "beat" || probe.phase_kept(beats)).then(|| probe.octave_features(beats)).flatten()
-        },
-    ))
+        |probe, beats| probe.octave_features(beats),
+    )
 }

@@ -14,10 +14,6 @@
 mod dev_set;
 #[path = "support/feature_table.rs"]
 mod feature_table;
-#[path = "support/show.rs"]
-mod show;
-
-use std::path::PathBuf;
 
 use bevy_music_dance::analysis::auto::phase_feature_names;
 
@@ -27,18 +23,16 @@ const WINDOW: usize = 64;
 const HOP: usize = 32;
 
 fn main() -> std::process::ExitCode {
-    let folders: Vec<PathBuf> = std::env::args().skip(1).map(PathBuf::from).collect();
-    show::exit_code(feature_table::write(
-        &folders,
+    feature_table::main(
         USAGE,
         "kind",
         &phase_feature_names(),
-        |truth| {
+        |_, truth| {
             let windows = (0..truth.len().saturating_sub(HOP))
                 .step_by(HOP)
                 .map(|start| ("window", truth[start..(start + WINDOW).min(truth.len())].to_vec()));
             windows.chain([("song", truth.to_vec())]).collect()
         },
-        |probe, _, beats| probe.features(beats),
-    ))
+        |probe, beats| probe.features(beats),
+    )
 }
