@@ -372,7 +372,7 @@ impl LiveTracker {
         }
         self.loudness.push(frame.k_power);
         self.meter.push_frame(n, frame.low);
-        self.phase.push_frame(n, onset, &frame);
+        let measured = self.phase.push_frame(n, onset, &frame);
         if let Some(fraction) = self.phase.take_verdict()
             && let (Some(anchor), Some(period)) = (self.anchor.as_mut(), self.tempo.period())
         {
@@ -380,9 +380,12 @@ impl LiveTracker {
             anchor.frame += fraction * period;
             self.grid.move_by(fraction);
         }
-        // Fast music followed at half its tempo: the beats halfway are beats too.
+        // Fast music followed at half its tempo: the beats halfway are beats too. The evidence
+        // changes only when a beat is measured.
         let doubled = match self.tempo.period() {
-            Some(period) if !self.tempo.doubled() && 2.0 * 60.0 * self.fps / period <= self.params.max_bpm => {
+            Some(period)
+                if measured && !self.tempo.doubled() && 2.0 * 60.0 * self.fps / period <= self.params.max_bpm =>
+            {
                 let says = self.phase.says_double(60.0 * self.fps / period);
                 if says {
                     self.tempo.double();

@@ -81,8 +81,9 @@ impl PhaseCheck {
     }
 
     /// Adds frame `n` (its normalised full-band onset `full` and its other fluxes) and
-    /// measures the beats it completes.
-    pub fn push_frame(&mut self, n: u64, full: f32, frame: &OnsetFrame) {
+    /// measures the beats it completes; whether it measured any.
+    pub fn push_frame(&mut self, n: u64, full: f32, frame: &OnsetFrame) -> bool {
+        let before = self.measured;
         let raw = [frame.bright, frame.low].into_iter().chain(frame.octaves);
         let slot = &mut self.recent.ring[(n % RING as u64) as usize];
         slot[0] = full;
@@ -103,6 +104,7 @@ impl PhaseCheck {
             self.evidence.add(&self.recent, beat as usize, end as usize, radius as usize, index as usize);
             self.measured += 1;
         }
+        self.measured != before
     }
 
     /// The beats moved by `fraction` of a period: by about half, the evidence is read half a
