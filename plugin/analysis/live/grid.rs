@@ -74,7 +74,9 @@ impl WindowGrid {
         }
         // About half a period away: whether the beat or the off-beat is the beat is the phase
         // check's to say (a window that follows the loudest onsets jumps to a loud off-beat).
-        self.grid = Some((reference, period));
+        // The announced phase is kept on the window's timing, half a period from its beats,
+        // so that it follows the onsets as the period estimate drifts from the true one.
+        self.grid = Some((reference + wrap(difference + 0.5) * period, period));
         None
     }
 
@@ -148,6 +150,11 @@ mod tests {
         assert_eq!(grid.update(&pulses(50, 35, 800), 799, 50.0, Some(760.0), false), None);
         let (next, _) = grid.next_at_or_after(800.0).unwrap();
         assert!((next - 810.0).abs() < 1e-9, "{next}");
+        // The window's pulses drift two frames later (the period estimate is a little off):
+        // the announced phase follows them, half a period from them.
+        assert_eq!(grid.update(&pulses(50, 37, 800), 799, 50.0, Some(760.0), false), None);
+        let (next, _) = grid.next_at_or_after(800.0).unwrap();
+        assert!((next - 812.0).abs() < 1.5, "{next}");
         // A quarter of a period on (a tempo change, a drift): the window's phase is taken.
         let moved = grid.update(&pulses(50, 22, 800), 799, 50.0, Some(760.0), false).unwrap();
         assert!((moved - 0.24).abs() < 0.03, "{moved}");

@@ -373,7 +373,8 @@ impl LiveTracker {
         self.loudness.push(frame.k_power);
         self.meter.push_frame(n, frame.low);
         let measured = self.phase.push_frame(n, onset, &frame);
-        if let Some(fraction) = self.phase.take_verdict()
+        if measured
+            && let Some(fraction) = self.phase.take_verdict()
             && let (Some(anchor), Some(period)) = (self.anchor.as_mut(), self.tempo.period())
         {
             // On the off-beat: the next beat is expected that much later than it was.

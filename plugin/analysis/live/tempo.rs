@@ -200,7 +200,10 @@ impl TempoTracker {
         };
         self.current = Some(chosen);
         let base = self.refined(chosen);
+        let level = self.level;
         let period = base * self.check_level(base);
+        // Another level: the old beats say nothing about where the new ones fall.
+        self.changed |= self.level != level;
         // The doubling holds while the period it was made on does; a new tempo or level asks
         // again.
         let was = self.doubled_from;
@@ -208,13 +211,14 @@ impl TempoTracker {
             self.doubled_from.filter(|&from| !self.changed && (period / from - 1.0).abs() <= CHANGE_SHARE);
         // The period leaves the doubled one for another level: a change for the beats too.
         self.changed |= was.is_some() && self.doubled_from.is_none();
-        self.period = Some(match self.doubled_from.as_mut() {
+        let new = match self.doubled_from.as_mut() {
             Some(from) => {
                 *from = period;
                 period / 2.0
             }
             None => period,
-        });
+        };
+        self.period = Some(new);
         self.period
     }
 
@@ -437,6 +441,24 @@ mod tests {
         }
         let p = tempo.update().unwrap();
         assert!((p - 40.0).abs() < 0.6 && !tempo.doubled() && changed, "{p} {}", tempo.doubled());
+    }
+
+    #[test]
+    fn a_new_level_is_a_change_for_the_beats() {
+        let mut tempo = TempoTracker::new(&setup());
+        feed(&mut tempo, 50, 800);
+        // Three beats to two of the old: a metrical relative, which the change detector leaves
+        // to the comb and the level check.
+        let mut changed = false;
+        for k in 0..1600 {
+            tempo.push(if k % 75 == 0 { 1.0 } else { 0.0 });
+            if k % 10 == 0 {
+                tempo.update();
+                changed |= tempo.changed();
+            }
+        }
+        let p = tempo.update().unwrap();
+        assert!((p - 75.0).abs() < 1.0 && changed, "{p} {changed}");
     }
 
     #[test]
