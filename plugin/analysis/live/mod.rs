@@ -170,7 +170,7 @@ impl Default for LiveParams {
             silence_seconds: 1.0,
             level_step_lu: offline.level_step_lu,
             phase_memory_beats: 64.0,
-            phase_min_beats: 16,
+            phase_min_beats: 8,
             phase_margin: 1.0,
             meter_memory_beats: 16.0,
             triple_meter_bias: f64::from(offline.triple_meter_bias),
