@@ -211,14 +211,13 @@ impl TempoTracker {
             self.doubled_from.filter(|&from| !self.changed && (period / from - 1.0).abs() <= CHANGE_SHARE);
         // The period leaves the doubled one for another level: a change for the beats too.
         self.changed |= was.is_some() && self.doubled_from.is_none();
-        let new = match self.doubled_from.as_mut() {
+        self.period = Some(match self.doubled_from.as_mut() {
             Some(from) => {
                 *from = period;
                 period / 2.0
             }
             None => period,
-        };
-        self.period = Some(new);
+        });
         self.period
     }
 
@@ -409,6 +408,20 @@ mod tests {
         tempo.update().unwrap()
     }
 
+    /// Feeds `frames` frames of a pulse every `period`, updating every 10 frames as the
+    /// tracker does; whether any update was a change.
+    fn feed_watching_changes(tempo: &mut TempoTracker, period: usize, frames: usize) -> bool {
+        let mut changed = false;
+        for k in 0..frames {
+            tempo.push(if k % period == 0 { 1.0 } else { 0.0 });
+            if k % 10 == 0 {
+                tempo.update();
+                changed |= tempo.changed();
+            }
+        }
+        changed
+    }
+
     #[test]
     fn finds_a_pulse_and_follows_a_change() {
         let mut tempo = TempoTracker::new(&setup());
@@ -431,14 +444,7 @@ mod tests {
         let p = feed(&mut tempo, 50, 400);
         assert!((p - 25.0).abs() < 0.3 && tempo.doubled() && !tempo.changed(), "{p}");
         // Another tempo ends it, and that is a change for the beats.
-        let mut changed = false;
-        for k in 0..800 {
-            tempo.push(if k % 40 == 0 { 1.0 } else { 0.0 });
-            if k % 10 == 0 {
-                tempo.update();
-                changed |= tempo.changed();
-            }
-        }
+        let changed = feed_watching_changes(&mut tempo, 40, 800);
         let p = tempo.update().unwrap();
         assert!((p - 40.0).abs() < 0.6 && !tempo.doubled() && changed, "{p} {}", tempo.doubled());
     }
@@ -449,14 +455,7 @@ mod tests {
         feed(&mut tempo, 50, 800);
         // Three beats to two of the old: a metrical relative, which the change detector leaves
         // to the comb and the level check.
-        let mut changed = false;
-        for k in 0..1600 {
-            tempo.push(if k % 75 == 0 { 1.0 } else { 0.0 });
-            if k % 10 == 0 {
-                tempo.update();
-                changed |= tempo.changed();
-            }
-        }
+        let changed = feed_watching_changes(&mut tempo, 75, 1600);
         let p = tempo.update().unwrap();
         assert!((p - 75.0).abs() < 1.0 && changed, "{p} {changed}");
     }
