@@ -109,7 +109,8 @@ pub struct LiveParams {
     pub retrack_hop_seconds: f64,
     /// How strictly beat intervals keep to the period (the offline tracker's tightness).
     pub tightness: f32,
-    /// A window's phase within this share of a period of the announced beats' agrees with them.
+    /// A window's phase within this share of a period of the announced beats' agrees with them;
+    /// one further off moves them, and the phase evidence starts afresh.
     pub phase_tolerance: f64,
     /// A beat is announced when it is predicted within this many seconds.
     pub lead_seconds: f64,
@@ -164,7 +165,7 @@ impl Default for LiveParams {
             retrack_seconds: 10.0,
             retrack_hop_seconds: 0.5,
             tightness: offline.tightness,
-            phase_tolerance: 0.1,
+            phase_tolerance: 0.05,
             lead_seconds: 0.08,
             silence_lufs: -60.0,
             silence_seconds: 1.0,
