@@ -110,7 +110,8 @@ pub struct LiveParams {
     /// How strictly beat intervals keep to the period (the offline tracker's tightness).
     pub tightness: f32,
     /// A window's phase within this share of a period of the announced beats' agrees with them;
-    /// one further off moves them, and the phase evidence starts afresh.
+    /// one further off (short of the off-beat zone, 0.4) moves them, and the phase evidence
+    /// starts afresh.
     pub phase_tolerance: f64,
     /// A beat is announced when it is predicted within this many seconds.
     pub lead_seconds: f64,
