@@ -114,8 +114,18 @@ impl Seconds<'_> {
 #[derive(Resource, Default)]
 struct SceneStart(Option<f64>);
 
-/// Exits when the song has ended or after `--seconds`.
-fn stop_after(options: Res<Options>, seconds: Seconds, clocks: Query<&SongClock>, mut exit: MessageWriter<AppExit>) {
+/// Exits when the song has ended or after `--seconds`. Not while writing frames: the frame
+/// writer exits itself once its last screenshots are on disk (exiting here would drop them).
+fn stop_after(
+    options: Res<Options>,
+    presentation: Res<Presentation>,
+    seconds: Seconds,
+    clocks: Query<&SongClock>,
+    mut exit: MessageWriter<AppExit>,
+) {
+    if *presentation == Presentation::Frames {
+        return;
+    }
     let Ok(clock) = clocks.single() else { return };
     let time_up = options.seconds.is_some_and(|s| seconds.now(clock) >= s);
     if clock.state() == SongState::Finished || time_up {

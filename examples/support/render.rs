@@ -38,6 +38,10 @@ pub fn build(app: &mut App, example: &Example, mut options: Options) -> Result<(
         options.frames = Some(dir);
     }
     if let Some(dir) = &options.frames {
+        // The frame writer ends at `--to` (see `stop_after`), so `--seconds` ends it there.
+        if let Some(seconds) = options.seconds {
+            options.to = options.to.min(seconds);
+        }
         if let Err(error) = std::fs::create_dir_all(dir) {
             eprintln!("cannot create {}: {error}", dir.display());
             return Err(AppExit::error());
@@ -183,15 +187,20 @@ fn write_frames(
         return;
     }
     let Ok(clock) = clocks.single() else { return };
-    if !writer.started || *seconds.timebase == Timebase::Song && !clock.is_playing() {
+    if !writer.started {
+        return;
+    }
+    // A finished song is not playing: ask first, or the writer would wait for ever.
+    let finished = clock.state() == SongState::Finished;
+    if !finished && *seconds.timebase == Timebase::Song && !clock.is_playing() {
         return;
     }
     let seconds = seconds.now(clock);
-    if seconds < options.from - 1e-6 {
+    if seconds > options.to + 1e-6 || finished {
+        writer.draining = Some(8);
         return;
     }
-    if seconds > options.to + 1e-6 || clock.state() == SongState::Finished {
-        writer.draining = Some(8);
+    if seconds < options.from - 1e-6 {
         return;
     }
     let path = dir.join(format!("frame_{:05}_{seconds:08.3}s.png", writer.written));
