@@ -46,7 +46,7 @@ impl Options {
                 "--frames" => options.frames = Some(PathBuf::from(value()?)),
                 "--from" => options.from = number(value()?)?,
                 "--to" => options.to = number(value()?)?,
-                "--fps" => options.fps = number(value()?)?.max(1.0),
+                "--fps" => options.fps = number(value()?)?,
                 "--seconds" => options.seconds = Some(number(value()?)?),
                 "--song" => options.song = Some(value()?),
                 "--troupe" => options.troupe = Some(value()?),
@@ -55,6 +55,10 @@ impl Options {
         }
         if options.to < options.from {
             return Err("--to must not be before --from".into());
+        }
+        // Frames more than a second apart would skip whole beats, and 0 would never step.
+        if options.fps < 1.0 {
+            return Err(format!("--fps must be at least 1 (got {})", options.fps));
         }
         Ok(options)
     }
