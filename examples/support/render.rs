@@ -192,7 +192,10 @@ fn write_frames(
     }
     // A finished song is not playing: ask first, or the writer would wait for ever.
     let finished = clock.state() == SongState::Finished;
-    if !finished && *seconds.timebase == Timebase::Song && !clock.is_playing() {
+    // The frame at `--from` is the one where the song has just jumped there: it starts
+    // playing an update later, a frame on.
+    let at_from = writer.written == 0 && clock.jumped();
+    if !finished && *seconds.timebase == Timebase::Song && !clock.is_playing() && !at_from {
         return;
     }
     let seconds = seconds.now(clock);
