@@ -24,9 +24,12 @@ pub struct ClockEstimator {
     /// Real time of the previous update.
     last_now: f64,
     estimate: f64,
-    /// After a requested seek: ignore raw positions far from the new one until
-    /// this real time, since the audio thread has not seen the seek yet.
+    /// After a requested seek: ignore raw positions far from the new one, or still the
+    /// one reported before the seek, until this real time, since the audio thread has not
+    /// seen the seek yet.
     seek_pending_until: Option<f64>,
+    /// The raw position reported when the seek was requested.
+    raw_at_seek: f64,
     /// A seek was requested since the last update.
     seek_requested: bool,
     /// The last update jumped rather than played through.
@@ -45,6 +48,7 @@ impl Default for ClockEstimator {
             last_now: 0.0,
             estimate: 0.0,
             seek_pending_until: None,
+            raw_at_seek: 0.0,
             seek_requested: false,
             jumped: false,
             snap_threshold: 0.05,
@@ -89,10 +93,18 @@ impl ClockEstimator {
         if let Some(deadline) = self.seek_pending_until {
             let speed = if playing { rate } else { 0.0 };
             let expected = self.anchor.map_or(raw, |(pos, at)| pos + (now - at) * speed);
-            if now < deadline && (raw - expected).abs() > self.snap_threshold {
+            // A seek shorter than the snap threshold (a few frames back to the start) is told
+            // from the audio's own position only by that position not having moved yet.
+            let stale = raw == self.raw_at_seek;
+            if now < deadline && (stale || (raw - expected).abs() > self.snap_threshold) {
                 // The audio thread has not applied the seek yet: keep to the requested position.
                 self.last_raw = raw;
-                return if playing { self.advance(expected, now, rate) } else { self.estimate };
+                if !playing {
+                    // Paused at the requested position: the real time passing plays nothing.
+                    self.hold(self.estimate, now);
+                    return self.estimate;
+                }
+                return self.advance(expected, now, rate);
             }
             self.seek_pending_until = None;
         }
@@ -113,6 +125,7 @@ impl ClockEstimator {
     /// Jumps straight to `position` (after a seek the game asked for): the
     /// stale raw value still reported until the next callback is ignored.
     pub fn snap(&mut self, position: f64, now: f64) {
+        self.raw_at_seek = self.last_raw;
         self.hold(position, now);
         self.seek_requested = true;
         self.seek_pending_until = Some(now + SEEK_GRACE);
@@ -199,6 +212,23 @@ mod tests {
         let resumed = clock.update(5.2, 9.0 + 1.0 / 60.0, 1.0, true);
         assert!((resumed - (5.2 + 1.0 / 60.0)).abs() < 1e-9);
         assert!((clock.update(5.2, 9.1, 1.0, true) - 5.3).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_seek_a_few_milliseconds_back_is_not_undone_by_the_stale_position() {
+        // Paused 40 ms in (under the snap threshold), then sent back to the start.
+        let mut clock = ClockEstimator::default();
+        clock.update(0.0, 0.0, 1.0, true);
+        clock.update(0.04, 0.04, 1.0, false);
+        clock.snap(0.0, 0.05);
+        assert_eq!(clock.update(0.04, 0.06, 1.0, false), 0.0);
+        assert!(clock.jumped());
+        // The audio applies the seek and plays on from the start: so does the clock (within
+        // the frame it resumed in), not from where the stale position was.
+        let resumed = clock.update(0.0, 0.07, 1.0, true);
+        assert!((0.0..=0.01).contains(&resumed), "{resumed}");
+        let later = clock.update(0.1, 0.17, 1.0, true);
+        assert!((later - 0.1).abs() < 0.01, "{later}");
     }
 
     #[test]
