@@ -128,7 +128,8 @@ def main(args):
             with open(source, 'w') as f:
                 f.write(song)
             mid = os.path.join(by_font[font], stem + '.mid')
-            done = subprocess.run(['mma', '-f', mid, source], capture_output=True, text=True)
+            # Compiled from within the work folder: MMA writes the input's name into the MIDI.
+            done = subprocess.run(['mma', '-f', mid, stem + '.mma'], cwd=work, capture_output=True, text=True)
             if done.returncode != 0 or not os.path.isfile(mid):
                 print(f'{name}: mma failed: {done.stdout.strip()[-200:]}')
                 continue
