@@ -12,9 +12,10 @@ the style's intro groove where it has one, its main groove, a variation, the mai
 again, its ending), compiles it with `mma` to MIDI and renders it through build.py with one of
 three General MIDI soundfonts (FluidR3, TimGM6mb, MuseScore General; chosen by the song's name)
 so that the timbres vary too. The beats are exact: MMA's tempo map and bar lines (its
-humanised timing moves notes a few ticks around them), read by midi_beats.py; the song forces
-the MIDI time signature to the style's beats per bar in quarter notes (MMA's beat is always the quarter note; its 6/8 styles play
-triplets over it but label their bars 6/8, which would make the truth a dotted quarter).
+humanised timing moves notes a few ticks around them), read by midi_beats.py. The song sets
+the MIDI time signature to the style's beats per bar in quarter notes: MMA's beat is always
+the quarter note, and its 6/8 styles, which play triplets over it, label their bars 6/8,
+which would make the truth a dotted quarter.
 Style files whose grooves mix bar lengths (most 6/8 and 5/4 ones) are skipped.
 
 Writes `X.wav`, `X.beats` and `X.mid` (X = library_style) and `manifest.tsv` (name, library,
