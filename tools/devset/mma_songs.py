@@ -19,7 +19,9 @@ which would make the truth a dotted quarter.
 Style files whose grooves mix bar lengths (most 6/8 and 5/4 ones) are skipped.
 
 Writes `X.wav`, `X.beats` and `X.mid` (X = library_style) and `manifest.tsv` (name, library,
-style, bpm, seconds, split) into OUT_DIR. Held out (`split` = held): the styles whose
+style, bpm, seconds, split, truth_lag_ms) into OUT_DIR; truth_lag_ms checks the beats against
+the audio (modules.py's `audio_check`: the lag in -60..+60 ms at which the beats meet the most
+spectral flux, about 0 where the truth holds). Held out (`split` = held): the styles whose
 `library/name` has a SHA-1 divisible by 3, a rule fixed before any song was scored. The random
 choices are seeded by the style's name, and MMA's by a number drawn from them, so a rebuild
 writes the same songs.
@@ -34,6 +36,8 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import build  # noqa: E402
+from modules import RATE, audio_check  # noqa: E402
+from wavfile import read_mono  # noqa: E402
 
 LIBRARY = '/usr/share/mma/lib'
 # Six of MMA's seven style libraries (`alexis`, four files, was left out when the set was made).
@@ -69,7 +73,7 @@ def held(name):
 
 
 def song_text(name, path, text, rng):
-    """The MMA song for a style, or None where the style defines no usable groove."""
+    """(the MMA song for a style, its tempo), or None where the style defines no usable groove."""
     grooves = DEFGROOVE.findall(text)
     times = [int(t) for t in TIME.findall(text)]
     if not grooves or not times or any(t != times[0] for t in times) or times[0] not in (2, 3, 4):
@@ -105,7 +109,7 @@ def song_text(name, path, text, rng):
         ([(ending[0], 2)] if ending else [])
     for groove, n in plan:
         parts += [f'Groove {groove}', f'TimeSig {per_bar} 4', bars(n)]
-    return '\n'.join(parts) + '\n'
+    return '\n'.join(parts) + '\n', tempo
 
 
 def main(args):
@@ -119,14 +123,14 @@ def main(args):
         for folder in by_font.values():
             os.makedirs(folder)
         for name, path in styles():
-            song = song_text(name, path, open(path, encoding='latin-1').read(), random.Random(name))
-            if song is None:
+            made = song_text(name, path, open(path, encoding='latin-1').read(), random.Random(name))
+            if made is None:
                 print(f'{name}: no single-meter groove, skipped')
                 continue
+            song, tempo = made
             stem = name.replace('/', '_')
             font = SOUNDFONTS[int(hashlib.sha1(stem.encode()).hexdigest(), 16) % len(SOUNDFONTS)]
-            source = os.path.join(work, stem + '.mma')
-            with open(source, 'w') as f:
+            with open(os.path.join(work, stem + '.mma'), 'w') as f:
                 f.write(song)
             mid = os.path.join(by_font[font], stem + '.mid')
             # Compiled from within the work folder: MMA writes the input's name into the MIDI.
@@ -134,7 +138,6 @@ def main(args):
             if done.returncode != 0 or not os.path.isfile(mid):
                 print(f'{name}: mma failed: {done.stdout.strip()[-200:]}')
                 continue
-            tempo = re.search(r'^Tempo (\d+)', song, re.M).group(1)
             rows.append((stem, *name.split('/'), tempo, 'held' if held(name) else 'tune'))
         for font, folder in by_font.items():
             if os.listdir(folder):
@@ -145,12 +148,16 @@ def main(args):
 def write_manifest(out, rows):
     """The manifest of the songs that were rendered (build.py skips songs it cannot score)."""
     with open(os.path.join(out, 'manifest.tsv'), 'w') as f:
-        f.write('name\tlibrary\tstyle\tbpm\tseconds\tsplit\n')
+        f.write('name\tlibrary\tstyle\tbpm\tseconds\tsplit\ttruth_lag_ms\n')
         for stem, library, style, tempo, split in rows:
             beats = os.path.join(out, stem + '.beats')
-            if os.path.isfile(beats):
-                last = open(beats).read().split()[-2]
-                f.write(f'{stem}\t{library}\t{style}\t{tempo}\t{float(last):.2f}\t{split}\n')
+            if not os.path.isfile(beats):
+                continue
+            times = [(float(line.split()[0]), 0) for line in open(beats) if line.strip()]
+            audio, rate = read_mono(os.path.join(out, stem + '.wav'))
+            assert rate == RATE, f'{stem}: {rate} Hz'
+            lag = audio_check(audio, times)[0]
+            f.write(f'{stem}\t{library}\t{style}\t{tempo}\t{times[-1][0]:.2f}\t{split}\t{lag:+.1f}\n')
 
 
 if __name__ == '__main__':

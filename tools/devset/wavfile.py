@@ -1,4 +1,4 @@
-"""Writes the development sets' audio: mono 16-bit WAV from float samples in -1..1 (numpy)."""
+"""The development sets' audio: mono 16-bit WAV to and from float samples in -1..1 (numpy)."""
 import wave
 
 import numpy as np
@@ -11,3 +11,12 @@ def write_mono16(path, audio, rate):
         w.setsampwidth(2)
         w.setframerate(rate)
         w.writeframes(pcm.tobytes())
+
+
+def read_mono(path):
+    """(samples, rate) of a 16-bit WAV file, its channels averaged."""
+    with wave.open(path, 'rb') as w:
+        assert w.getsampwidth() == 2, f'{path}: 16-bit PCM expected'
+        rate, channels = w.getframerate(), w.getnchannels()
+        pcm = np.frombuffer(w.readframes(w.getnframes()), dtype='<i2').astype(np.float32) / 32768
+    return pcm.reshape(-1, channels).mean(axis=1), rate
