@@ -47,7 +47,7 @@ use serde::{Deserialize, Serialize};
 use crate::analysis::{AnalysisError, AnalysisSettings, Beat, BeatMap, Tempo, TempoCandidate};
 use crate::audio::Audio;
 use phase::PhaseCurves;
-pub(crate) use spectrum::OCTAVES;
+pub(crate) use spectrum::{OCTAVES, octave_levels};
 
 /// Constants of the default algorithm. None of them is a per-song setting: the
 /// defaults are meant for every song.
@@ -254,6 +254,11 @@ fn phase_curves(features: &spectrum::Features, novelty: Vec<f32>) -> PhaseCurves
         low: band_novelty(&features.low_onset, fps),
         octaves: std::array::from_fn(|k| band_novelty(&octave(k), fps)),
         full: novelty,
+        levels: features
+            .octave_level
+            .chunks_exact(spectrum::OCTAVES)
+            .map(|l| l.try_into().expect("an octave level each"))
+            .collect(),
     }
 }
 
@@ -318,15 +323,20 @@ pub fn octave_feature_names() -> Vec<String> {
 }
 
 /// Names of the beat phase features, in the order of [`PhaseProbe::features`]: the three
-/// band log ratios, then per octave `shape`/`contrast` at each position (`o2.shape3`).
+/// band log ratios, then per octave `shape`/`contrast` at each position (`o2.shape3`), then
+/// per band the envelope change at a quarter and at half a beat (`mid.change_half`).
 pub fn phase_feature_names() -> Vec<String> {
-    let half = (phase::FEATURES - 3) / spectrum::OCTAVES / 2;
+    let half = phase::BINS / 2;
     let mut names: Vec<String> = ["full", "bright", "low"].map(String::from).to_vec();
     for o in 0..spectrum::OCTAVES {
         for kind in ["shape", "contrast"] {
             names.extend((0..half).map(|k| format!("o{o}.{kind}{k}")));
         }
     }
+    for band in ["low", "mid", "high"] {
+        names.extend(["change_quarter", "change_half"].map(|scale| format!("{band}.{scale}")));
+    }
+    debug_assert_eq!(names.len(), phase::FEATURES);
     names
 }
 

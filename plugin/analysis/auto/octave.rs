@@ -12,14 +12,8 @@
 
 use super::level::median_period;
 use super::octave_weights::WEIGHTS;
-use super::phase::{BINS, PhaseCurves, PhaseEvidence, SHAPE_FLOOR, alternation, song_evidence};
-use super::spectrum::OCTAVES;
+use super::phase::{BANDS, BINS, PhaseCurves, PhaseEvidence, SHAPE_FLOOR, alternation, song_evidence};
 
-/// The octaves read together: the kick and the bass (30-240 Hz), the body of the
-/// snare and most notes (240-1900 Hz), and the snare's rattle, cymbals and hi-hats
-/// (1.9-16 kHz). Three bands, not nine octaves: the development sets are too small
-/// to weigh each octave on its own.
-const BANDS: [std::ops::Range<usize>; 3] = [0..3, 3..6, 6..OCTAVES];
 /// Features per band: the onset halfway against the beat and against the quarter
 /// beats, and how much the beats and the halfway positions alternate.
 const PER_BAND: usize = 4;
@@ -107,6 +101,7 @@ pub fn doubled(curves: &PhaseCurves, beats: &[usize], fps: f64, max_bpm: f64) ->
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::auto::spectrum::OCTAVES;
 
     /// Frames a second of the test curves.
     const FPS: f64 = 100.0;
@@ -134,7 +129,10 @@ mod tests {
             _ => snare.clone(),
         });
         let full: Vec<f32> = kick.iter().zip(&snare).map(|(k, s)| k.max(*s)).collect();
-        (PhaseCurves { full: full.clone(), bright: snare, low: kick, octaves }, beat_frames)
+        (
+            PhaseCurves { full: full.clone(), bright: snare, low: kick, octaves, levels: vec![[0.0; OCTAVES]; frames] },
+            beat_frames,
+        )
     }
 
     #[test]

@@ -6,4 +6,4 @@ use super::octave::FEATURES;
 /// Weights of the doubling decision: a beat is added halfway between each two where
 /// the weighted sum of the features is positive.
 #[rustfmt::skip]
-pub const WEIGHTS: [f64; FEATURES] = [0.9595, -0.3304, -1.1208, -0.4086, -0.8310, 0.2011, -0.2484, -0.2160, 1.1254, -0.8071, -0.4505, -0.7713, -4.3632, -0.7101];
+pub const WEIGHTS: [f64; FEATURES] = [1.0182, -0.3256, -1.1357, -0.2910, -0.9866, 0.1991, -0.3294, -0.2033, 1.1630, -0.8026, -0.4630, -0.7886, -4.3287, -0.7223];

@@ -7,7 +7,10 @@
 //! of the full band's log-frequency flux and the bright, linear-frequency flux
 //! that the snare and cymbals dominate) and the low band weigh the same. The
 //! beats move by half a period when the sum says the in-between positions carry
-//! the beat.
+//! the beat. Beside the onsets, the spectral envelope: chords and instruments change
+//! on the beats (most on the downbeats) and seldom halfway between them, even where
+//! the off-beat is the loudest onset, so how much the envelope changes across the
+//! beats and across the halfway positions is compared too.
 //!
 //! Swing is checked first. A swung off-beat falls two thirds of the way to the
 //! next beat (a dotted one three quarters), and nothing falls a third of the
@@ -21,6 +24,12 @@
 use super::phase_weights;
 use super::spectrum::OCTAVES;
 
+/// The octaves read together: the kick and the bass (30-240 Hz), the body of the
+/// snare and most notes (240-1900 Hz), and the snare's rattle, cymbals and hi-hats
+/// (1.9-16 kHz). Three bands, not nine octaves: the development sets are too small
+/// to weigh each octave on its own.
+pub(crate) const BANDS: [std::ops::Range<usize>; 3] = [0..3, 3..6, 6..OCTAVES];
+
 /// How much more the sum of log ratios must favour a third-of-a-beat
 /// subdivision over the halfway one for the music to count as swung. Measured:
 /// 1.3 to 8.6 in swung songs, at most 0.5 in straight ones (docs/analysis.md).
@@ -33,12 +42,15 @@ const SWING_MARGIN: f64 = 1.0;
 const SWUNG_OFF_BEAT: f64 = 5.0;
 
 /// The onset curves the beat phase is judged on, each normalised like the novelty:
-/// the full band, the bright flux, the low band and each octave.
+/// the full band, the bright flux, the low band and each octave; and each frame's
+/// octave levels.
 pub struct PhaseCurves {
     pub full: Vec<f32>,
     pub bright: Vec<f32>,
     pub low: Vec<f32>,
     pub octaves: [Vec<f32>; OCTAVES],
+    /// Per frame, the mean log magnitude of each octave's bands.
+    pub levels: Vec<[f32; OCTAVES]>,
 }
 
 /// Curves of [`OnsetCurves`]: the full band, the bright flux, the low band, then each octave.
@@ -50,6 +62,9 @@ pub(crate) trait OnsetCurves {
     /// The strongest value of curve `curve` (see [`CURVES`]) within `radius` frames of
     /// frame `at`; frames outside the curve count as 0.
     fn peak(&self, curve: usize, at: usize, radius: usize) -> f32;
+
+    /// The octave levels of frame `at`, if they are known.
+    fn levels(&self, at: usize) -> Option<&[f32; OCTAVES]>;
 }
 
 impl OnsetCurves for PhaseCurves {
@@ -62,6 +77,10 @@ impl OnsetCurves for PhaseCurves {
         };
         peak_near(curve, at, radius)
     }
+
+    fn levels(&self, at: usize) -> Option<&[f32; OCTAVES]> {
+        self.levels.get(at)
+    }
 }
 
 /// Positions per beat at which each octave's onsets are read.
@@ -70,9 +89,13 @@ pub(crate) const BINS: usize = 16;
 /// the bins each (see [`PhaseEvidence::features`]).
 const PER_OCTAVE: usize = BINS;
 
+/// Window lengths, in beats, over which the envelope before and after a position is
+/// compared: a quarter and a half.
+const CHANGE_SCALES: [f64; 2] = [0.25, 0.5];
 /// Features of [`half_beat_features`]: the log ratios on/halfway of the full band, the
-/// bright flux and the low band, then each octave's shape and contrast.
-pub const FEATURES: usize = 3 + OCTAVES * PER_OCTAVE;
+/// bright flux and the low band, then each octave's shape and contrast, then each band's
+/// envelope change at each scale.
+pub const FEATURES: usize = 3 + OCTAVES * PER_OCTAVE + BANDS.len() * CHANGE_SCALES.len();
 
 /// Positions per beat interval at which the three band curves are read: sixths, so that
 /// the halfway and the swung (a third, two thirds) positions are among them, and moving
@@ -96,6 +119,9 @@ pub(crate) struct PhaseEvidence {
     templates: [[[f64; BINS]; 2]; OCTAVES],
     /// Even and odd intervals added.
     parity_intervals: [f64; 2],
+    /// Per band and scale: how much the envelope changed across the beats and across the
+    /// halfway positions ([`envelope_change`]).
+    changes: [[[f64; 2]; CHANGE_SCALES.len()]; BANDS.len()],
 }
 
 impl PhaseEvidence {
@@ -117,6 +143,16 @@ impl PhaseEvidence {
             }
         }
         self.parity_intervals[parity % 2] += 1.0;
+        let quarter = ((end - start) as f64 / 4.0).round().max(1.0) as usize;
+        for (at, position) in [start, along(start, end, 0.5)].into_iter().zip(0..) {
+            if let Some(change) = envelope_change(curves, at, quarter) {
+                for (sums, change) in self.changes.iter_mut().zip(change) {
+                    for (sum, change) in sums.iter_mut().zip(change) {
+                        sum[position] += change;
+                    }
+                }
+            }
+        }
     }
 
     /// Beat intervals added, faded as the sums are.
@@ -130,6 +166,7 @@ impl PhaseEvidence {
         self.templates.iter_mut().flatten().flatten().for_each(|s| *s *= factor);
         self.intervals *= factor;
         self.parity_intervals.iter_mut().for_each(|s| *s *= factor);
+        self.changes.iter_mut().flatten().flatten().for_each(|s| *s *= factor);
     }
 
     /// Octave `octave`'s rhythm templates: the mean onset at each of the `BINS`
@@ -151,6 +188,7 @@ impl PhaseEvidence {
         for template in self.templates.iter_mut().flatten() {
             template.rotate_left(BINS / 2);
         }
+        self.changes.iter_mut().flatten().for_each(|sums| sums.swap(0, 1));
     }
 
     /// ln(onset energy at the beats / `sixth` sixths of the way to the next) in band
@@ -171,8 +209,9 @@ impl PhaseEvidence {
     /// + BINS/2)` for the first half of the positions: where the kick, the snare and the
     /// hi-hats sit against the beat) and the backbeat contrast (how much alternate beats
     /// differ at each position, a snare or clap on 2 and 4 marking the beats that way,
-    /// hi-hats on every off-beat not). The model learns from the development sets which
-    /// templates mean a beat (`tools/phase/fit.py`).
+    /// hi-hats on every off-beat not). Then, per band and window length, ln(envelope change
+    /// across the beats / across the halfway positions). The model learns from the
+    /// development sets which templates mean a beat (`tools/phase/fit.py`).
     pub fn features(&self) -> [f64; FEATURES] {
         let mut out = [0.0; FEATURES];
         for (curve, slot) in out.iter_mut().take(3).enumerate() {
@@ -188,6 +227,12 @@ impl PhaseEvidence {
                 out[at + k] = shape(k) - shape(k + half);
                 out[at + half + k] = contrast(k) - contrast(k + half);
             }
+        }
+        // A small floor keeps a steady envelope from deciding alone.
+        let floor = CHANGE_FLOOR * self.intervals;
+        let changes = self.changes.iter().flatten();
+        for (slot, [beats, halfway]) in out[3 + OCTAVES * PER_OCTAVE..].iter_mut().zip(changes) {
+            *slot = ((beats + floor) / (halfway + floor)).ln();
         }
         out
     }
@@ -220,6 +265,41 @@ impl PhaseEvidence {
 
 /// Novelty (unit standard deviation) below which a template's onsets count as silence.
 pub(crate) const SHAPE_FLOOR: f64 = 0.05;
+/// Envelope change (mean log-magnitude difference) below which it counts as none.
+const CHANGE_FLOOR: f64 = 1e-3;
+
+/// Per band of [`BANDS`] and window length of [`CHANGE_SCALES`] (in quarters of a beat,
+/// `quarter` frames each): the mean over the band's octaves of how much the mean level
+/// of the window before frame `at` and of the one after it differ. `None` where a window
+/// reaches past the frames known.
+fn envelope_change(
+    curves: &impl OnsetCurves,
+    at: usize,
+    quarter: usize,
+) -> Option<[[f64; CHANGE_SCALES.len()]; BANDS.len()]> {
+    // The sums of the four quarters around `at`, two before it and two after it.
+    let mut quarters = [[0f64; OCTAVES]; 4];
+    let first = at.checked_sub(2 * quarter)?;
+    for (q, sums) in quarters.iter_mut().enumerate() {
+        for frame in first + q * quarter..first + (q + 1) * quarter {
+            for (sum, &level) in sums.iter_mut().zip(curves.levels(frame)?) {
+                *sum += f64::from(level);
+            }
+        }
+    }
+    let windows = |quarters_each: usize| -> [f64; OCTAVES] {
+        let (before, after) = (2 - quarters_each..2, 2..2 + quarters_each);
+        let mean = |range: std::ops::Range<usize>, o: usize| {
+            range.map(|q| quarters[q][o]).sum::<f64>() / (quarters_each * quarter) as f64
+        };
+        std::array::from_fn(|o| (mean(after.clone(), o) - mean(before.clone(), o)).abs())
+    };
+    let by_scale: [[f64; OCTAVES]; CHANGE_SCALES.len()] =
+        std::array::from_fn(|k| windows((CHANGE_SCALES[k] * 4.0).round() as usize));
+    Some(std::array::from_fn(|b| {
+        std::array::from_fn(|k| BANDS[b].clone().map(|o| by_scale[k][o]).sum::<f64>() / BANDS[b].len() as f64)
+    }))
+}
 
 /// How much the onsets at position `k` of the even and the odd beat intervals differ,
 /// 0..1: a snare on every other beat alternates, hi-hats on every beat do not.
@@ -310,6 +390,7 @@ mod tests {
             bright: bright.to_vec(),
             low: low.to_vec(),
             octaves: std::array::from_fn(|_| vec![0.0; full.len()]),
+            levels: vec![[0.0; OCTAVES]; full.len()],
         }
     }
 
@@ -348,6 +429,25 @@ mod tests {
         // Tracked on the off-beat instead: the same song seen half a beat late.
         let late = |(on, off): (f32, f32)| groove(off, on).0;
         assert_eq!(best_shift(&curves(&late((2.0, 1.8)), &late((3.0, 0.5)), &late((1.0, 2.0))), &beats), Some(0.5));
+    }
+
+    #[test]
+    fn a_new_chord_on_the_downbeats_tells_the_beat_from_the_off_beat() {
+        // Onsets as loud on the beats as halfway between them, in every band: they say
+        // nothing. The envelope changes every four beats (a new chord on each downbeat).
+        let (curve, beats) = groove(1.0, 1.0);
+        let mut song = curves(&curve, &curve, &curve);
+        song.levels = (0..curve.len())
+            .map(|f| {
+                let bar = (f as f64 - 20.0) / 200.0;
+                [if bar.floor() as i64 % 2 == 0 { 2.0 } else { 1.0 }; OCTAVES]
+            })
+            .collect();
+        let features = half_beat_features(&song, &beats);
+        assert!(features[3 + OCTAVES * PER_OCTAVE..].iter().all(|&f| f > 1.0), "{features:?}");
+        assert_eq!(best_shift(&song, &beats), None);
+        let off_beat: Vec<usize> = beats.iter().map(|b| b + 25).collect();
+        assert_eq!(best_shift(&song, &off_beat), Some(0.5));
     }
 
     #[test]

@@ -1,8 +1,8 @@
 //! One pass of short-time Fourier analysis that yields every per-frame feature the
 //! default algorithm needs: the onset-strength (spectral flux) curve, a bass-band
 //! flux and a chroma for the bar phase, a low-band and a bright flux for the beat
-//! phase, the flux of each octave for the beat phase decision, and the K-weighted
-//! power for loudness.
+//! phase, the flux and the level of each octave for the beat phase decision, and the
+//! K-weighted power for loudness.
 
 use std::f64::consts::PI;
 
@@ -31,6 +31,9 @@ pub struct Features {
     /// The flux of each octave from `min_hz` up ([`OCTAVES`] values per frame, the
     /// last octave taking every band above it): which instruments play on the beat.
     pub octave_onset: Vec<f32>,
+    /// The mean log magnitude of each octave's bands ([`OCTAVES`] values per frame): the
+    /// spectral envelope, whose changes (a new chord, a new instrument) mark the beats.
+    pub octave_level: Vec<f32>,
     /// Mean square of the K-weighted signal in the frame (BS.1770 weighting).
     pub k_power: Vec<f32>,
     /// Chroma: spectral power folded onto the 12 pitch classes, 12 values per frame.
@@ -72,6 +75,7 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
         low_onset: Vec::with_capacity(frames),
         bright_onset: Vec::with_capacity(frames),
         octave_onset: Vec::with_capacity(frames * OCTAVES),
+        octave_level: Vec::with_capacity(frames * OCTAVES),
         k_power: Vec::with_capacity(frames),
         chroma: Vec::with_capacity(frames * 12),
     };
@@ -137,6 +141,7 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
             out.low_onset.push(low);
             out.bright_onset.push(bright);
             out.octave_onset.extend_from_slice(&octaves);
+            out.octave_level.extend_from_slice(&octave_levels(&history[slot], &bands.octave));
             out.k_power.push(weighted_sum(p, &k_gain));
             let mut chroma = [0f32; 12];
             for (p, &class) in p[chroma_bins.clone()].iter().zip(&pitch_class[chroma_bins.clone()]) {
@@ -147,6 +152,18 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
         frame += pair;
     }
     out
+}
+
+/// The mean of the log magnitudes `spectrum` of the bands in each octave, `octave` giving
+/// each band's (an octave without bands reads 0). The live front end's too.
+pub(crate) fn octave_levels(spectrum: &[f32], octave: &[usize]) -> [f32; OCTAVES] {
+    let mut sums = [0f32; OCTAVES];
+    let mut counts = [0u32; OCTAVES];
+    for (&value, &o) in spectrum.iter().zip(octave) {
+        sums[o] += value;
+        counts[o] += 1;
+    }
+    std::array::from_fn(|o| sums[o] / counts[o].max(1) as f32)
 }
 
 /// Σ a·b in eight lanes (the per-frame loudness sum: one lane would wait on each add).

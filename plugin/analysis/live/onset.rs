@@ -11,7 +11,7 @@ use rustfft::{Fft, FftPlanner};
 
 use super::LiveParams;
 use super::kweight::KWeighting;
-use crate::analysis::auto::OCTAVES;
+use crate::analysis::auto::{OCTAVES, octave_levels};
 
 /// What one frame of the stream yields.
 #[derive(Clone, Copy, Debug, Default)]
@@ -26,6 +26,8 @@ pub(super) struct OnsetFrame {
     /// The flux of each octave from `LiveParams::min_hz` up (the last takes every band above
     /// it), as the offline front end splits it.
     pub octaves: [f32; OCTAVES],
+    /// The mean log magnitude of each octave's bands, as the offline front end's.
+    pub levels: [f32; OCTAVES],
     /// Mean square of the K-weighted signal in the frame (BS.1770 weighting).
     pub k_power: f32,
 }
@@ -152,9 +154,10 @@ impl OnsetStream {
                 }
             }
         }
+        let levels = octave_levels(&spectrum, &self.octave);
         self.history[slot] = spectrum;
         self.frames += 1;
-        OnsetFrame { flux, low, bright, octaves, k_power }
+        OnsetFrame { flux, low, bright, octaves, levels, k_power }
     }
 }
 

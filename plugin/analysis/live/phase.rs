@@ -10,20 +10,29 @@ use std::collections::VecDeque;
 
 use super::novelty::Novelty;
 use super::onset::OnsetFrame;
-use crate::analysis::auto::octave;
 use crate::analysis::auto::phase::{CURVES, OnsetCurves, PhaseEvidence};
+use crate::analysis::auto::{OCTAVES, octave};
 
-/// Frames of the curves kept: the longest beat interval read (1 s at 60 BPM) and more.
+/// Frames of the curves kept: the longest beat interval read (1 s at 60 BPM), the half
+/// interval before it whose envelope is read too, and more.
 const RING: usize = 256;
 
-/// The recent frames of every curve, frame `n` at `n % RING`.
+/// The recent frames of every curve and of the octave levels, frame `n` at `n % RING`.
 struct Recent {
     ring: Vec<[f32; CURVES]>,
+    levels: Vec<[f32; OCTAVES]>,
+    /// The newest frame written.
+    newest: Option<u64>,
 }
 
 impl OnsetCurves for Recent {
     fn peak(&self, curve: usize, at: usize, radius: usize) -> f32 {
         (at.saturating_sub(radius)..=at + radius).map(|k| self.ring[k % RING][curve]).fold(0.0, f32::max)
+    }
+
+    fn levels(&self, at: usize) -> Option<&[f32; OCTAVES]> {
+        let age = self.newest?.checked_sub(at as u64)?;
+        (age < RING as u64).then(|| &self.levels[at % RING])
     }
 }
 
@@ -64,7 +73,7 @@ pub(super) struct PhaseSetup {
 impl PhaseCheck {
     pub fn new(setup: &PhaseSetup) -> Self {
         Self {
-            recent: Recent { ring: vec![[0.0; CURVES]; RING] },
+            recent: Recent { ring: vec![[0.0; CURVES]; RING], levels: vec![[0.0; OCTAVES]; RING], newest: None },
             normalisers: (1..CURVES).map(|_| Novelty::new(setup.mean_frames, setup.rms_frames, setup.floor)).collect(),
             pending: VecDeque::new(),
             evidence: PhaseEvidence::default(),
@@ -90,6 +99,8 @@ impl PhaseCheck {
         for ((value, normaliser), flux) in slot[1..].iter_mut().zip(&mut self.normalisers).zip(raw) {
             *value = normaliser.next(flux);
         }
+        self.recent.levels[(n % RING as u64) as usize] = frame.levels;
+        self.recent.newest = Some(n);
         while let Some(&(beat, period, index)) = self.pending.front() {
             let end = beat + period.round().max(1.0) as u64;
             let radius = (period / 16.0).round().max(1.0) as u64;
@@ -97,7 +108,8 @@ impl PhaseCheck {
                 break;
             }
             self.pending.pop_front();
-            if n - beat + radius >= RING as u64 {
+            // The envelope is read from half a period before the beat.
+            if n - beat + radius + (period / 2.0).ceil() as u64 >= RING as u64 {
                 continue;
             }
             self.evidence.fade(self.decay);
@@ -153,7 +165,6 @@ impl PhaseCheck {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::auto::OCTAVES;
 
     /// A check fed 24 beats every 50 frames from frame 100, the full band and every other
     /// curve at `full(frame)` and `low(frame)`.
@@ -170,8 +181,14 @@ mod tests {
             check.add_beat(100 + 50 * beat, 50.0, beat);
         }
         for n in 0..1400u64 {
-            let frame =
-                OnsetFrame { flux: 0.0, low: low(n), bright: full(n), octaves: [low(n); OCTAVES], k_power: 0.0 };
+            let frame = OnsetFrame {
+                flux: 0.0,
+                low: low(n),
+                bright: full(n),
+                octaves: [low(n); OCTAVES],
+                levels: [0.0; OCTAVES],
+                k_power: 0.0,
+            };
             check.push_frame(n, full(n), &frame);
         }
         check
