@@ -89,13 +89,15 @@ pub(crate) const BINS: usize = 16;
 /// the bins each (see [`PhaseEvidence::features`]).
 const PER_OCTAVE: usize = BINS;
 
-/// Window lengths, in beats, over which the envelope before and after a position is
-/// compared: a quarter and a half.
-const CHANGE_SCALES: [f64; 2] = [0.25, 0.5];
+/// Window lengths, in quarters of a beat, over which the envelope before and after a
+/// position is compared: a quarter and a half.
+const CHANGE_QUARTERS: [usize; 2] = [1, 2];
+/// The longest window, in quarters of a beat.
+const MAX_QUARTERS: usize = CHANGE_QUARTERS[CHANGE_QUARTERS.len() - 1];
 /// Features of [`half_beat_features`]: the log ratios on/halfway of the full band, the
 /// bright flux and the low band, then each octave's shape and contrast, then each band's
 /// envelope change at each scale.
-pub const FEATURES: usize = 3 + OCTAVES * PER_OCTAVE + BANDS.len() * CHANGE_SCALES.len();
+pub const FEATURES: usize = 3 + OCTAVES * PER_OCTAVE + BANDS.len() * CHANGE_QUARTERS.len();
 
 /// Positions per beat interval at which the three band curves are read: sixths, so that
 /// the halfway and the swung (a third, two thirds) positions are among them, and moving
@@ -121,7 +123,7 @@ pub(crate) struct PhaseEvidence {
     parity_intervals: [f64; 2],
     /// Per band and scale: how much the envelope changed across the beats and across the
     /// halfway positions ([`envelope_change`]).
-    changes: [[[f64; 2]; CHANGE_SCALES.len()]; BANDS.len()],
+    changes: [[[f64; 2]; CHANGE_QUARTERS.len()]; BANDS.len()],
 }
 
 impl PhaseEvidence {
@@ -268,18 +270,18 @@ pub(crate) const SHAPE_FLOOR: f64 = 0.05;
 /// Envelope change (mean log-magnitude difference) below which it counts as none.
 const CHANGE_FLOOR: f64 = 1e-3;
 
-/// Per band of [`BANDS`] and window length of [`CHANGE_SCALES`] (in quarters of a beat,
-/// `quarter` frames each): the mean over the band's octaves of how much the mean level
+/// Per band of [`BANDS`] and window length of [`CHANGE_QUARTERS`] (`quarter` frames
+/// each): the mean over the band's octaves of how much the mean level
 /// of the window before frame `at` and of the one after it differ. `None` where a window
 /// reaches past the frames known.
 fn envelope_change(
     curves: &impl OnsetCurves,
     at: usize,
     quarter: usize,
-) -> Option<[[f64; CHANGE_SCALES.len()]; BANDS.len()]> {
-    // The sums of the four quarters around `at`, two before it and two after it.
-    let mut quarters = [[0f64; OCTAVES]; 4];
-    let first = at.checked_sub(2 * quarter)?;
+) -> Option<[[f64; CHANGE_QUARTERS.len()]; BANDS.len()]> {
+    // The sums of the quarters around `at`, as many before it as after it.
+    let mut quarters = [[0f64; OCTAVES]; 2 * MAX_QUARTERS];
+    let first = at.checked_sub(MAX_QUARTERS * quarter)?;
     for (q, sums) in quarters.iter_mut().enumerate() {
         for frame in first + q * quarter..first + (q + 1) * quarter {
             for (sum, &level) in sums.iter_mut().zip(curves.levels(frame)?) {
@@ -288,14 +290,13 @@ fn envelope_change(
         }
     }
     let windows = |quarters_each: usize| -> [f64; OCTAVES] {
-        let (before, after) = (2 - quarters_each..2, 2..2 + quarters_each);
+        let (before, after) = (MAX_QUARTERS - quarters_each..MAX_QUARTERS, MAX_QUARTERS..MAX_QUARTERS + quarters_each);
         let mean = |range: std::ops::Range<usize>, o: usize| {
             range.map(|q| quarters[q][o]).sum::<f64>() / (quarters_each * quarter) as f64
         };
         std::array::from_fn(|o| (mean(after.clone(), o) - mean(before.clone(), o)).abs())
     };
-    let by_scale: [[f64; OCTAVES]; CHANGE_SCALES.len()] =
-        std::array::from_fn(|k| windows((CHANGE_SCALES[k] * 4.0).round() as usize));
+    let by_scale: [[f64; OCTAVES]; CHANGE_QUARTERS.len()] = CHANGE_QUARTERS.map(windows);
     Some(std::array::from_fn(|b| {
         std::array::from_fn(|k| BANDS[b].clone().map(|o| by_scale[k][o]).sum::<f64>() / BANDS[b].len() as f64)
     }))

@@ -2,8 +2,8 @@
 //! that follows the loudest onsets can lock onto the off-beat (a loud snare or hi-hat between
 //! the beats) or, in swung music, onto the swung off-beat. Every announced beat, once the
 //! interval after it has been heard, adds that interval's onsets (the full band, the bright
-//! flux, the low band and each octave, each normalised like the novelty) to the offline
-//! model's evidence, the older beats fading; when the evidence says the beats are off, the
+//! flux, the low band and each octave, each normalised like the novelty) and how the octave
+//! levels change across it to the offline model's evidence, the older beats fading; when the evidence says the beats are off, the
 //! tracker moves them by the fraction of a period it names (a half, or a third for swing).
 
 use std::collections::VecDeque;
