@@ -3,6 +3,12 @@
 //! Pipeline (one STFT pass, then cheap curve processing):
 //! 1. log-magnitude spectral flux on a log-frequency filterbank (Böck et al. 2012),
 //!    level-independent, plus a bass-band flux and the K-weighted frame power;
+//!    and a learned beat activation: a small dilated convolutional network
+//!    (`activation.rs`, Davies & Böck 2019) fitted on the development sets' exact beat
+//!    grids reads the bands and says where the beats are; steps 2–6 run on it where it
+//!    is sure of the beats it gives (at least 1.2 times as much activation on them as
+//!    halfway between them) and the phase model (step 5) does not dispute them; otherwise
+//!    on the onset strength;
 //! 2. an autocorrelation tempogram with a log-Gaussian tempo prior (Ellis 2007)
 //!    and a Viterbi path through it for the local tempo;
 //! 3. dynamic-programming beat tracking that follows that local tempo (Ellis 2007),
@@ -25,6 +31,8 @@
 //!
 //! See `docs/analysis.md` for the reasoning and measured accuracy.
 
+mod activation;
+mod activation_weights;
 mod grid;
 mod kweight;
 mod level;
@@ -100,6 +108,15 @@ pub struct AutoParams {
     pub span_min_lu: f64,
     /// Least length of a crescendo or decrescendo span, seconds.
     pub span_min_seconds: f64,
+    /// The learned beat activation's beats are kept where the activation at them is at
+    /// least this many times the activation halfway between them; otherwise (and where the
+    /// front end is not the one the network was fitted on) the onset strength is tracked
+    /// and the phase model checks the beats. A value above any contrast (1e9) turns the
+    /// activation off.
+    pub activation_contrast: f64,
+    /// Nor are they kept where the beat phase model scores them below minus this (it is
+    /// sure they are the off-beat).
+    pub activation_dispute: f64,
 }
 
 impl Default for AutoParams {
@@ -128,6 +145,8 @@ impl Default for AutoParams {
             dynamics_extremes: 50,
             span_min_lu: 6.0,
             span_min_seconds: 2.0,
+            activation_contrast: 1.2,
+            activation_dispute: 2.0,
         }
     }
 }
@@ -147,7 +166,6 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
     let features = spectrum::analyze_frames(&audio.samples, audio.sample_rate, peak, params);
     let fps = features.frame_rate;
     let novelty = normalised_novelty(&features.onset, fps).ok_or(AnalysisError::NoBeats)?;
-
     let tempo_config = tempo::TempoConfig {
         frame_rate: fps,
         min_bpm: params.min_bpm,
@@ -158,26 +176,44 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
         hop_seconds: params.tempo_hop_seconds,
         change_penalty: params.tempo_change_penalty,
     };
-    let estimate = tempo::estimate(&novelty, &tempo_config);
-    let score = smooth(&novelty, estimate.period / 32.0);
-    let frames = level::best_level(&score, &estimate.local_period, &estimate.tempogram, params.tightness);
-    let frames = sections::at_main_tempo(&score, frames, &estimate.tempogram, params.tightness);
-    let frames = grid::steady(&frames, score.len()).unwrap_or_else(|| slips::align(&frames, &score));
-    let curves = phase_curves(&features, novelty);
+    let curves = phase_curves(&features, novelty.clone());
     let phase_checked = |frames: Vec<usize>| match phase::best_shift(&curves, &frames) {
         Some(fraction) => phase::shift(&frames, fraction, curves.full.len()),
         None => frames,
     };
-    let frames = phase_checked(frames);
-    // Doubled beats are checked again: at half the tempo the check could only choose
-    // between two beats, and the off-beat is a quarter of the way now.
-    let frames = match octave::doubled(&curves, &frames, fps, params.max_bpm) {
-        Some(doubled) => phase_checked(doubled),
-        None => frames,
+    // Tempo, beats and tempo octave from an onset curve; `check`: the phase model may move
+    // the beats by half a period.
+    let track = |onset: &[f32], check: bool| {
+        let estimate = tempo::estimate(onset, &tempo_config);
+        let score = smooth(onset, estimate.period / 32.0);
+        let frames = level::best_level(&score, &estimate.local_period, &estimate.tempogram, params.tightness);
+        let frames = sections::at_main_tempo(&score, frames, &estimate.tempogram, params.tightness);
+        let frames = grid::steady(&frames, score.len()).unwrap_or_else(|| slips::align(&frames, &score));
+        let frames = if check { phase_checked(frames) } else { frames };
+        // Doubled beats are checked again: at half the tempo the check could only choose
+        // between two beats, and the off-beat is a quarter of the way now.
+        let frames = match octave::doubled(&curves, &frames, fps, params.max_bpm) {
+            Some(doubled) => phase_checked(doubled),
+            None => frames,
+        };
+        (estimate, frames)
     };
+    let learned = activation::fits(params, features.band_count)
+        .then(|| activation::beat_activation(&features.bands, features.band_count))
+        .and_then(|act| {
+            let picked = track(&activation::normalised(&act), false);
+            let sure = activation::contrast(&act, &picked.1) >= params.activation_contrast;
+            let disputed = phase::song_evidence(&curves, &picked.1).shift(params.activation_dispute, false).is_some();
+            (sure && !disputed).then_some(picked)
+        });
+    let from_activation = learned.is_some();
+    let (estimate, frames) = learned.unwrap_or_else(|| track(&novelty, true));
     if frames.len() < 2 {
         return Err(AnalysisError::NoBeats);
     }
+    // The beats' strengths, and the frame each sound starts in, are the onset strength's.
+    let score = smooth(&novelty, estimate.period / 32.0);
+    let frames = if from_activation { activation::onto_onsets(&frames, &score) } else { frames };
 
     let radius = ((estimate.period / 8.0).round() as usize).max(1);
     let bass = band_novelty(&features.bass_onset, fps);
@@ -267,6 +303,16 @@ fn band_novelty(onset: &[f32], fps: f64) -> Vec<f32> {
     normalised_novelty(onset, fps).unwrap_or_else(|| vec![0.0; onset.len()])
 }
 
+/// The log band spectrogram of `audio` that the learned beat activation reads: the
+/// number of bands, then their values frame by frame. The data `tools/activation/train.py`
+/// fits the network on (`examples/activation_data.rs`).
+pub fn band_spectrogram(audio: &Audio, params: &AutoParams) -> Result<(usize, Vec<f32>), AnalysisError> {
+    check_params(params)?;
+    let peak = checked_peak(audio)?;
+    let features = spectrum::analyze_frames(&audio.samples, audio.sample_rate, peak, params);
+    Ok((features.band_count, features.bands))
+}
+
 /// The beat phase features of given beats in a song, for fitting the phase model
 /// (`examples/phase_features.rs`, `tools/phase/fit.py`): the features the tracker
 /// judges its own beats by.
@@ -354,6 +400,8 @@ fn check_params(p: &AutoParams) -> Result<(), AnalysisError> {
         ("tempo_hop_seconds", p.tempo_hop_seconds),
         ("dynamics_rate", p.dynamics_rate),
         ("level_step_lu", p.level_step_lu),
+        ("activation_contrast", p.activation_contrast),
+        ("activation_dispute", p.activation_dispute),
     ];
     for (name, v) in positive {
         if !(v.is_finite() && v > 0.0) {

@@ -38,6 +38,11 @@ pub struct Features {
     pub k_power: Vec<f32>,
     /// Chroma: spectral power folded onto the 12 pitch classes, 12 values per frame.
     pub chroma: Vec<f32>,
+    /// Each band's log magnitude, `band_count` values per frame: what the learned beat
+    /// activation reads.
+    pub bands: Vec<f32>,
+    /// Bands of the filterbank (fewer at low sample rates, where its top is cut).
+    pub band_count: usize,
 }
 
 /// Computes the features of `samples` at `sample_rate`. `peak` is the largest
@@ -78,6 +83,8 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
         octave_level: Vec::with_capacity(frames * OCTAVES),
         k_power: Vec::with_capacity(frames),
         chroma: Vec::with_capacity(frames * 12),
+        bands: Vec::with_capacity(frames * bands.count),
+        band_count: bands.count,
     };
     let pitch_class = pitch_classes(size, rate);
     // The chroma range is one run of bins: only those are read.
@@ -142,6 +149,7 @@ pub fn analyze_frames(samples: &[f32], sample_rate: u32, peak: f32, config: &Aut
             out.bright_onset.push(bright);
             out.octave_onset.extend_from_slice(&octaves);
             out.octave_level.extend_from_slice(&octave_levels(&history[slot], &bands.octave));
+            out.bands.extend_from_slice(&history[slot]);
             out.k_power.push(weighted_sum(p, &k_gain));
             let mut chroma = [0f32; 12];
             for (p, &class) in p[chroma_bins.clone()].iter().zip(&pitch_class[chroma_bins.clone()]) {
