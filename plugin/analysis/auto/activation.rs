@@ -14,9 +14,19 @@ pub(crate) const BANDS: usize = w::BANDS;
 
 type Row = [f32; CHANNELS];
 
-/// ELU, the network's nonlinearity.
+/// ELU, the network's nonlinearity: `x` above 0, `exp(x) - 1` below. The exponential is a
+/// polynomial (relative error about 1e-7) that every lane computes at once: libm's
+/// `expm1f`, called for each value, took longer than the convolutions.
 fn elu(x: f32) -> f32 {
-    if x > 0.0 { x } else { x.exp_m1() }
+    // Round to nearest by the float adder: 1.5 · 2^23 leaves no fraction bits.
+    const ROUND: f32 = 12_582_912.0;
+    let negative = x.clamp(-80.0, 0.0);
+    let n = (negative * std::f32::consts::LOG2_E + ROUND) - ROUND;
+    // Cody and Waite's two-part ln 2 keeps the reduced argument exact.
+    let r = negative - n * 0.693_145_75 - n * 1.428_606_8e-6;
+    let p = 1.0 + r * (1.0 + r * (0.5 + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0 + r * (1.0 / 720.0))))));
+    let scale = f32::from_bits(((n as i32 + 127) << 23) as u32);
+    if x > 0.0 { x } else { p * scale - 1.0 }
 }
 
 /// The beat activation (0..1) of each frame of `bands` (`count` log magnitudes per frame).
@@ -60,12 +70,50 @@ fn convolve<const I: usize>(
     dilation: usize,
     f: impl Fn(f32, f32) -> f32,
 ) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, the one feature the copy is compiled for. Without FMA
+        // the sums are the same IEEE operations as the portable copy's, so every CPU gives
+        // the same activation.
+        unsafe { convolve_avx2(input, out, weights, bias, dilation, f) };
+        return;
+    }
+    convolve_portable(input, out, weights, bias, dilation, f);
+}
+
+/// [`convolve`] compiled for AVX2: eight lanes at a time instead of four.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn convolve_avx2<const I: usize>(
+    input: &[[f32; I]],
+    out: &mut [Row],
+    weights: &[[Row; I]; 3],
+    bias: &Row,
+    dilation: usize,
+    f: impl Fn(f32, f32) -> f32,
+) {
+    convolve_portable(input, out, weights, bias, dilation, f);
+}
+
+#[inline(always)]
+fn convolve_portable<const I: usize>(
+    input: &[[f32; I]],
+    out: &mut [Row],
+    weights: &[[Row; I]; 3],
+    bias: &Row,
+    dilation: usize,
+    f: impl Fn(f32, f32) -> f32,
+) {
     let frames = input.len();
     for (t, slot) in out.iter_mut().enumerate() {
         let mut acc = *bias;
         for (k, taps) in weights.iter().enumerate() {
             let Some(source) = (t + k * dilation).checked_sub(dilation).filter(|&s| s < frames) else { continue };
             for (&x, row) in input[source].iter().zip(taps) {
+                // Half the input rises are zero.
+                if x == 0.0 {
+                    continue;
+                }
                 for (a, &wo) in acc.iter_mut().zip(row) {
                     *a += x * wo;
                 }
@@ -155,6 +203,14 @@ mod tests {
         onset[11] = 1.0;
         onset[30] = 1.0;
         assert_eq!(onto_onsets(&[10, 20, 33], &onset), vec![11, 20, 33], "20 and 33 have no onset near");
+    }
+
+    #[test]
+    fn elu_is_exp_minus_one_below_zero() {
+        for x in [-80.0f32, -20.0, -3.7, -1.0, -0.3, -1e-3, 0.0, 0.5, 7.0] {
+            let expected = if x > 0.0 { x } else { x.exp_m1() };
+            assert!((elu(x) - expected).abs() <= 2e-7 * (1.0 + expected.abs()), "{x}: {} against {expected}", elu(x));
+        }
     }
 
     #[test]
