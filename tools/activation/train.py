@@ -14,8 +14,9 @@ The network: the 46 bands' log magnitudes and their rises over two frames, a con
 over 3 frames to 16 channels, then 8 residual layers of 3-tap convolutions dilated 1, 2, ...,
 128 frames (a context of 2.5 s either side), ELU, and a 1x1 output (the logit of a beat).
 Fitted with binary cross-entropy against targets of 1 at the true beats and 0.5 a frame
-either side, on 12-s crops played up to 1.25 times faster or slower and moved up to a band
-up or down, AdamW (weight decay 0.01), 30 epochs. Needs numpy and torch.
+either side (positive weight 4), on 12-s crops played up to 1.25 times faster or slower,
+moved up to a band up or down and scaled by 0.7-1.3 (the recording level), AdamW (learning
+rate 2e-3, 5e-4 from epoch 21, weight decay 0.01), 30 epochs. Needs numpy and torch.
 """
 import argparse, os, sys, time
 import numpy as np
@@ -100,7 +101,9 @@ class Net(nn.Module):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('dumps'); ap.add_argument('sets')
-    ap.add_argument('--train', default='g141,mods,mmaS,devset')
+    # The set folders the shipped weights were fitted on: the grooves, the tracker modules,
+    # the sequencer songs and the Freedoom development set, as `tools/devset` builds them.
+    ap.add_argument('--train', default='g141,mods,mmaS,devset', help='set folders under SETS, comma-separated')
     ap.add_argument('--out', required=True)
     ap.add_argument('--channels', type=int, default=16)
     ap.add_argument('--layers', type=int, default=8)
