@@ -14,6 +14,13 @@ pub(crate) const BANDS: usize = w::BANDS;
 
 type Row = [f32; CHANNELS];
 
+/// One convolution: `weights[k][i]` is the row of output weights of input `i` at tap `k`.
+struct Layer<'a, const I: usize> {
+    weights: &'a [[Row; I]; 3],
+    bias: &'a Row,
+    dilation: usize,
+}
+
 /// ELU, the network's nonlinearity: `x` above 0, `exp(x) - 1` below. The exponential is a
 /// polynomial (relative error about 1e-7) that every lane computes at once: libm's
 /// `expm1f`, called for each value, took longer than the convolutions.
@@ -46,10 +53,12 @@ pub(crate) fn beat_activation(bands: &[f32], count: usize) -> Vec<f32> {
         })
         .collect();
     let mut h = vec![[0f32; CHANNELS]; frames];
-    convolve(&input, &mut h, &w::INPUT_WEIGHTS, &w::INPUT_BIAS, 1, |_, y| elu(y));
+    let first = Layer { weights: &w::INPUT_WEIGHTS, bias: &w::INPUT_BIAS, dilation: 1 };
+    convolve(&input, &mut h, &first, |_, y| elu(y));
     let mut next = vec![[0f32; CHANNELS]; frames];
     for (layer, &dilation) in w::DILATIONS.iter().enumerate() {
-        convolve(&h, &mut next, &w::LAYER_WEIGHTS[layer], &w::LAYER_BIAS[layer], dilation, |x, y| x + elu(y));
+        let hidden = Layer { weights: &w::LAYER_WEIGHTS[layer], bias: &w::LAYER_BIAS[layer], dilation };
+        convolve(&h, &mut next, &hidden, |x, y| x + elu(y));
         std::mem::swap(&mut h, &mut next);
     }
     h.iter()
@@ -61,49 +70,34 @@ pub(crate) fn beat_activation(bands: &[f32], count: usize) -> Vec<f32> {
 }
 
 /// One layer: `out[t] = f(in[t], bias + Σ_k weights[k] · in[t + (k - 1) · dilation])`,
-/// zero outside the song. `weights[k][i]` is the row of output weights of input `i`.
-fn convolve<const I: usize>(
-    input: &[[f32; I]],
-    out: &mut [Row],
-    weights: &[[Row; I]; 3],
-    bias: &Row,
-    dilation: usize,
-    f: impl Fn(f32, f32) -> f32,
-) {
+/// zero outside the song.
+fn convolve<const I: usize>(input: &[[f32; I]], out: &mut [Row], layer: &Layer<I>, f: impl Fn(f32, f32) -> f32) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2, the one feature the copy is compiled for. Without FMA
         // the sums are the same IEEE operations as the portable copy's, so every CPU gives
         // the same activation.
-        unsafe { convolve_avx2(input, out, weights, bias, dilation, f) };
+        unsafe { convolve_avx2(input, out, layer, f) };
         return;
     }
-    convolve_portable(input, out, weights, bias, dilation, f);
+    convolve_portable(input, out, layer, f);
 }
 
 /// [`convolve`] compiled for AVX2: eight lanes at a time instead of four.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn convolve_avx2<const I: usize>(
-    input: &[[f32; I]],
-    out: &mut [Row],
-    weights: &[[Row; I]; 3],
-    bias: &Row,
-    dilation: usize,
-    f: impl Fn(f32, f32) -> f32,
-) {
-    convolve_portable(input, out, weights, bias, dilation, f);
+fn convolve_avx2<const I: usize>(input: &[[f32; I]], out: &mut [Row], layer: &Layer<I>, f: impl Fn(f32, f32) -> f32) {
+    convolve_portable(input, out, layer, f);
 }
 
 #[inline(always)]
 fn convolve_portable<const I: usize>(
     input: &[[f32; I]],
     out: &mut [Row],
-    weights: &[[Row; I]; 3],
-    bias: &Row,
-    dilation: usize,
+    layer: &Layer<I>,
     f: impl Fn(f32, f32) -> f32,
 ) {
+    let Layer { weights, bias, dilation } = *layer;
     let frames = input.len();
     for (t, slot) in out.iter_mut().enumerate() {
         let mut acc = *bias;

@@ -176,7 +176,7 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
         hop_seconds: params.tempo_hop_seconds,
         change_penalty: params.tempo_change_penalty,
     };
-    let curves = phase_curves(&features, novelty.clone());
+    let curves = phase_curves(&features, novelty);
     let phase_checked = |frames: Vec<usize>| match phase::best_shift(&curves, &frames) {
         Some(fraction) => phase::shift(&frames, fraction, curves.full.len()),
         None => frames,
@@ -207,12 +207,12 @@ pub fn analyze(audio: &Audio, params: &AutoParams) -> Result<BeatMap, AnalysisEr
             (sure && !disputed).then_some(picked)
         });
     let from_activation = learned.is_some();
-    let (estimate, frames) = learned.unwrap_or_else(|| track(&novelty, true));
+    let (estimate, frames) = learned.unwrap_or_else(|| track(&curves.full, true));
     if frames.len() < 2 {
         return Err(AnalysisError::NoBeats);
     }
     // The beats' strengths, and the frame each sound starts in, are the onset strength's.
-    let score = smooth(&novelty, estimate.period / 32.0);
+    let score = smooth(&curves.full, estimate.period / 32.0);
     let frames = if from_activation { activation::onto_onsets(&frames, &score) } else { frames };
 
     let radius = ((estimate.period / 8.0).round() as usize).max(1);
